@@ -1,0 +1,32 @@
+"""The Event-Grounding Graph: records, the indexed container, and id-set views (§III, §IV-A)."""
+
+from eggraph.graph.graph import EventGroundingGraph, Node
+from eggraph.graph.model import (
+    EventEdge,
+    EventNode,
+    ObjectNode,
+    ObservationPose,
+    Pose,
+    PositionSample,
+    RoomNode,
+    SpatialEdge,
+    StateSample,
+    Vec3,
+)
+from eggraph.graph.view import View
+
+__all__ = [
+    "EventEdge",
+    "EventGroundingGraph",
+    "EventNode",
+    "Node",
+    "ObjectNode",
+    "ObservationPose",
+    "Pose",
+    "PositionSample",
+    "RoomNode",
+    "SpatialEdge",
+    "StateSample",
+    "Vec3",
+    "View",
+]

@@ -1,0 +1,381 @@
+"""``EventGroundingGraph``: the one graph, which owns its nodes, edges and indexes.
+
+Pruning never copies it: operators return ``View``s (id sets) over it (§IV-B). The indexes make
+the questions pruning and reasoning ask cheap at a robot's lifetime of events (10^6):
+
+- events inside / overlapping a time window: events sorted by start, plus the longest event's
+  duration, so a window query bisects to the candidates — O(log n + k) while durations are
+  bounded (k counts the events starting in [start - longest, end]);
+- event edges by event and by spatial node, spatial edges by parent and by child — O(k);
+- adding an event: O(log n) to find its place, append in the common in-order case.
+"""
+
+from __future__ import annotations
+
+from bisect import bisect_left, bisect_right
+from collections.abc import Iterable, Iterator, Mapping
+from typing import Any
+
+from eggraph.clock import zone
+from eggraph.errors import GraphError, LookupFailed
+from eggraph.graph.model import (
+    EventEdge,
+    EventNode,
+    ObjectNode,
+    ObservationPose,
+    RoomNode,
+    SpatialEdge,
+    Vec3,
+)
+from eggraph.graph.view import View
+
+Node = ObjectNode | RoomNode | EventNode
+
+
+class EventGroundingGraph:
+    """G = (N^S, N^E, E^S, E^E) with the indexes pruning needs (§IV-A).
+
+    Args:
+        timezone: the scene's IANA timezone, used only to print and parse wall-clock times.
+    """
+
+    def __init__(self, timezone: str = "UTC") -> None:
+        zone(timezone)
+        self.timezone = timezone
+        self.objects: dict[int, ObjectNode] = {}
+        self.rooms: dict[int, RoomNode] = {}
+        self.events: dict[int, EventNode] = {}
+        self.spatial_edges: dict[int, SpatialEdge] = {}
+        self.event_edges: dict[int, EventEdge] = {}
+        self.attributes: dict[str, Any] = {}
+        self._object_names: dict[str, int] = {}
+        self._room_names: dict[str, int] = {}
+        self._starts: list[int] = []
+        self._start_order: list[int] = []
+        self._longest = 0
+        self._edges_of_event: dict[int, list[EventEdge]] = {}
+        self._edges_of_node: dict[int, list[EventEdge]] = {}
+        self._children: dict[int, list[SpatialEdge]] = {}
+        self._parents: dict[int, list[SpatialEdge]] = {}
+        self._next_node_id = 0
+        self._next_edge_id = 0
+
+    # -- ids -------------------------------------------------------------------------------
+
+    def _take_node_id(self, wanted: int | None) -> int:
+        if wanted is None:
+            wanted = self._next_node_id
+        elif wanted in self.objects or wanted in self.rooms or wanted in self.events:
+            raise GraphError(f"node id {wanted} is already used", field="id")
+        self._next_node_id = max(self._next_node_id, wanted + 1)
+        return wanted
+
+    def _take_edge_id(self, wanted: int | None) -> int:
+        if wanted is None:
+            wanted = self._next_edge_id
+        elif wanted in self.spatial_edges or wanted in self.event_edges:
+            raise GraphError(f"edge id {wanted} is already used", field="edge_id")
+        self._next_edge_id = max(self._next_edge_id, wanted + 1)
+        return wanted
+
+    # -- building --------------------------------------------------------------------------
+
+    def add_room(
+        self,
+        name: str,
+        position: Vec3 = (0.0, 0.0, 0.0),
+        *,
+        bounds: tuple[Vec3, Vec3] | None = None,
+        layer: str = "room",
+        attributes: dict[str, Any] | None = None,
+        id: int | None = None,
+    ) -> RoomNode:
+        """Add a spatial node of the room layer (or ``layer``); its name must be new."""
+        if name in self._room_names:
+            raise GraphError(f"room {name!r} already exists", field="name")
+        room = RoomNode(
+            self._take_node_id(id), name, _vec(position), bounds, layer, attributes or {}
+        )
+        self.rooms[room.id] = room
+        self._room_names[name] = room.id
+        return room
+
+    def add_object(
+        self,
+        name: str,
+        object_class: str,
+        caption: str = "",
+        *,
+        attributes: dict[str, Any] | None = None,
+        id: int | None = None,
+    ) -> ObjectNode:
+        """Add an object node; ``name`` must be unique (e.g. ``red_mug_0``)."""
+        if name in self._object_names:
+            raise GraphError(f"object {name!r} already exists", field="name")
+        node = ObjectNode(self._take_node_id(id), name, object_class, caption, attributes or {})
+        self.objects[node.id] = node
+        self._object_names[name] = node.id
+        return node
+
+    def add_event(
+        self,
+        start: int,
+        end: int,
+        summary: str,
+        *,
+        room: int | None = None,
+        roles: Mapping[int, str] | None = None,
+        poses: Iterable[ObservationPose] = (),
+        position: Vec3 | None = None,
+        attributes: dict[str, Any] | None = None,
+        id: int | None = None,
+        link_room: bool = True,
+    ) -> EventNode:
+        """Add an event node with its event edges: one per involved object, one to its room.
+
+        ``roles`` maps object id → role description d^i_T. ``position`` defaults to the mean
+        camera position of ``poses`` (§V-A). O(log n) to index; appending in time order is O(1).
+        ``link_room=False`` leaves the location edge to the caller (a reader restoring edge ids).
+        """
+        if end < start:
+            raise GraphError(f"event ends ({end}) before it starts ({start})", field="end")
+        if room is not None and room not in self.rooms:
+            raise GraphError(f"event room {room} is not a room node", field="room")
+        for obj in roles or {}:
+            if obj not in self.objects:
+                raise GraphError(f"event object {obj} is not an object node", field="roles")
+        pose_tuple = tuple(poses)
+        if position is None and pose_tuple:
+            n = len(pose_tuple)
+            position = (
+                sum(p.camera.position[0] for p in pose_tuple) / n,
+                sum(p.camera.position[1] for p in pose_tuple) / n,
+                sum(p.camera.position[2] for p in pose_tuple) / n,
+            )
+        event = EventNode(
+            self._take_node_id(id),
+            int(start),
+            int(end),
+            summary,
+            room,
+            pose_tuple,
+            _vec(position) if position is not None else None,
+            attributes or {},
+        )
+        self.events[event.id] = event
+        self._index_event(event)
+        if room is not None and link_room:
+            self.add_event_edge(event.id, room, "", kind="location")
+        for obj, role in (roles or {}).items():
+            self.add_event_edge(event.id, obj, role)
+        return event
+
+    def _index_event(self, event: EventNode) -> None:
+        if not self._starts or self._starts[-1] <= event.start:
+            self._starts.append(event.start)
+            self._start_order.append(event.id)
+        else:
+            i = bisect_right(self._starts, event.start)
+            self._starts.insert(i, event.start)
+            self._start_order.insert(i, event.id)
+        self._longest = max(self._longest, event.end - event.start)
+
+    def add_event_edge(
+        self,
+        event: int,
+        node: int,
+        role: str = "",
+        *,
+        kind: str = "role",
+        id: int | None = None,
+    ) -> EventEdge:
+        """Add an event edge e^E_Ti from ``event`` to spatial node ``node`` with ``role``."""
+        if event not in self.events:
+            raise GraphError(f"event edge names unknown event {event}", field="from_event")
+        if node not in self.objects and node not in self.rooms:
+            raise GraphError(f"event edge names unknown spatial node {node}", field="to_object")
+        edge = EventEdge(self._take_edge_id(id), event, node, role, kind)
+        self.event_edges[edge.id] = edge
+        self._edges_of_event.setdefault(event, []).append(edge)
+        self._edges_of_node.setdefault(node, []).append(edge)
+        return edge
+
+    def add_spatial_edge(
+        self,
+        parent: int,
+        child: int,
+        start: int,
+        end: int | None = None,
+        *,
+        relation: str = "contains",
+        id: int | None = None,
+    ) -> SpatialEdge:
+        """Add a spatial edge e^S: ``parent`` (e.g. a room) contains ``child`` over [start, end]."""
+        for node, role in ((parent, "parent"), (child, "child")):
+            if node not in self.objects and node not in self.rooms:
+                raise GraphError(f"spatial edge names unknown node {node}", field=role)
+        if end is not None and end < start:
+            raise GraphError(f"spatial edge ends ({end}) before it starts ({start})", field="end")
+        edge = SpatialEdge(self._take_edge_id(id), parent, child, int(start), end, relation)
+        self._store_spatial_edge(edge)
+        return edge
+
+    def _store_spatial_edge(self, edge: SpatialEdge) -> None:
+        self.spatial_edges[edge.id] = edge
+        self._children.setdefault(edge.parent, []).append(edge)
+        self._parents.setdefault(edge.child, []).append(edge)
+
+    def close_spatial_edge(self, edge_id: int, end: int) -> SpatialEdge:
+        """End an open spatial edge at ``end`` (ns), e.g. when the object is seen elsewhere."""
+        old = self.spatial_edges[edge_id]
+        if end < old.start:
+            raise GraphError(
+                f"spatial edge ends ({end}) before it starts ({old.start})", field="end"
+            )
+        new = SpatialEdge(old.id, old.parent, old.child, old.start, end, old.relation)
+        self.spatial_edges[edge_id] = new
+        for index, key in ((self._children, old.parent), (self._parents, old.child)):
+            edges = index[key]
+            edges[edges.index(old)] = new
+        return new
+
+    # -- lookup ----------------------------------------------------------------------------
+
+    def node(self, node_id: int) -> Node:
+        """Return the node with ``node_id`` of any kind, or raise ``LookupFailed``."""
+        for table in (self.objects, self.events, self.rooms):
+            found = table.get(node_id)
+            if found is not None:
+                return found
+        raise LookupFailed(f"no node with id {node_id}", field="id")
+
+    def has_node(self, node_id: int) -> bool:
+        """Return whether any node has ``node_id``."""
+        return node_id in self.objects or node_id in self.events or node_id in self.rooms
+
+    def object_named(self, name: str) -> ObjectNode:
+        """Return the object called ``name``, or raise ``LookupFailed``."""
+        try:
+            return self.objects[self._object_names[name]]
+        except KeyError:
+            raise LookupFailed(f"no object named {name!r}", field="objects") from None
+
+    def room_named(self, name: str) -> RoomNode:
+        """Return the room called ``name``, or raise ``LookupFailed``."""
+        try:
+            return self.rooms[self._room_names[name]]
+        except KeyError:
+            raise LookupFailed(f"no room named {name!r}", field="rooms") from None
+
+    def resolve_object(self, ref: str | int) -> ObjectNode:
+        """Return the object for an id or a name (as a CLI user types either)."""
+        if isinstance(ref, int) or (isinstance(ref, str) and ref.isdigit()):
+            node = self.objects.get(int(ref))
+            if node is None:
+                raise LookupFailed(f"no object with id {ref}", field="objects")
+            return node
+        return self.object_named(ref)
+
+    def resolve_room(self, ref: str | int) -> RoomNode:
+        """Return the room for an id or a name."""
+        if isinstance(ref, int) or (isinstance(ref, str) and ref.isdigit()):
+            node = self.rooms.get(int(ref))
+            if node is None:
+                raise LookupFailed(f"no room with id {ref}", field="rooms")
+            return node
+        return self.room_named(ref)
+
+    # -- indexed queries -------------------------------------------------------------------
+
+    def events_within(self, start: int | None, end: int | None) -> Iterator[int]:
+        """Yield ids of events with T ⊆ [start, end] (None = unbounded), in start order."""
+        lo = 0 if start is None else bisect_left(self._starts, start)
+        hi = len(self._starts) if end is None else bisect_right(self._starts, end)
+        for i in range(lo, hi):
+            event_id = self._start_order[i]
+            if end is None or self.events[event_id].end <= end:
+                yield event_id
+
+    def count_starting_within(self, start: int | None, end: int | None) -> int:
+        """Return how many events start in [start, end] — the cost of ``events_within``, O(log n)."""
+        lo = 0 if start is None else bisect_left(self._starts, start)
+        hi = len(self._starts) if end is None else bisect_right(self._starts, end)
+        return max(0, hi - lo)
+
+    def events_overlapping(self, start: int | None, end: int | None) -> Iterator[int]:
+        """Yield ids of events whose T intersects [start, end] (None = unbounded)."""
+        lo = 0 if start is None else bisect_left(self._starts, start - self._longest)
+        hi = len(self._starts) if end is None else bisect_right(self._starts, end)
+        for i in range(lo, hi):
+            event_id = self._start_order[i]
+            if start is None or self.events[event_id].end >= start:
+                yield event_id
+
+    def events_in_order(self) -> list[int]:
+        """Return all event ids sorted by start time."""
+        return list(self._start_order)
+
+    def edges_of_event(self, event_id: int) -> list[EventEdge]:
+        """Return the event edges of ``event_id`` (its objects' roles and its location)."""
+        return self._edges_of_event.get(event_id, [])
+
+    def edges_of_node(self, node_id: int) -> list[EventEdge]:
+        """Return the event edges that reach spatial node ``node_id``."""
+        return self._edges_of_node.get(node_id, [])
+
+    def objects_of_event(self, event_id: int) -> list[int]:
+        """Return the ids of the objects involved in ``event_id`` (role edges), O(k)."""
+        return [e.node for e in self.edges_of_event(event_id) if e.kind == "role"]
+
+    def events_of(self, node_id: int) -> list[int]:
+        """Return the ids of the events linked to spatial node ``node_id``, O(k)."""
+        return [e.event for e in self.edges_of_node(node_id)]
+
+    def events_in_room(self, room_id: int) -> list[int]:
+        """Return the ids of the events located in ``room_id``, O(k)."""
+        return [e.event for e in self.edges_of_node(room_id) if e.kind == "location"]
+
+    def children_edges(self, parent: int) -> list[SpatialEdge]:
+        """Return the spatial edges whose parent is ``parent``."""
+        return self._children.get(parent, [])
+
+    def parent_edges(self, child: int) -> list[SpatialEdge]:
+        """Return the spatial edges whose child is ``child``."""
+        return self._parents.get(child, [])
+
+    def objects_in_room_at(self, room_id: int, t: int) -> list[int]:
+        """Return the ids of objects that room ``room_id`` contains at ``t`` (ns), O(k)."""
+        return [e.child for e in self.children_edges(room_id) if e.valid_at(t)]
+
+    def room_of_object_at(self, object_id: int, t: int) -> int | None:
+        """Return the room containing ``object_id`` at ``t`` (latest-starting valid edge)."""
+        valid = [e for e in self.parent_edges(object_id) if e.valid_at(t)]
+        return max(valid, key=lambda e: e.start).parent if valid else None
+
+    def time_span(self) -> tuple[int, int] | None:
+        """Return (earliest event start, latest event end) in ns, or None without events."""
+        if not self.events:
+            return None
+        return self._starts[0], max(e.end for e in self.events.values())
+
+    def last_observation(self) -> int | None:
+        """Return the time of the latest observation (event end or position sample), in ns."""
+        times = [e.end for e in self.events.values()]
+        times += [o.positions[-1].t for o in self.objects.values() if o.positions]
+        return max(times) if times else None
+
+    def view(self) -> View:
+        """Return the view of the whole graph (every node)."""
+        return View.of_graph(self)
+
+    def __repr__(self) -> str:
+        return (
+            f"EventGroundingGraph({len(self.rooms)} rooms, {len(self.objects)} objects, "
+            f"{len(self.events)} events, {len(self.spatial_edges)} spatial edges, "
+            f"{len(self.event_edges)} event edges, timezone={self.timezone!r})"
+        )
+
+
+def _vec(value: Iterable[float]) -> Vec3:
+    x, y, z = (float(v) for v in value)
+    return (x, y, z)
