@@ -11,7 +11,7 @@ Conventions (where the paper is silent):
 - ``None`` for T_Q or L_Q means "not restricted": the operator is the identity. An empty room set
   is a real selection and keeps nothing.
 - Arguments are intersected with the input view, since the paper requires L_Q, O_Q ⊆ N^S' and
-  E_Q ⊆ N^E'.
+  E_Q ⊆ N^E', and with their layer: L_Q holds room-layer nodes, O_Q objects.
 - Rooms reach events through the event's *location* edge e^E_Tl (the formula of F^L reads it).
 """
 
@@ -99,7 +99,7 @@ def location_prune(
     if rooms is None:
         return view
     graph, kept = view.graph, view.spatial
-    chosen = {r for r in rooms if r in kept}
+    chosen = {r for r in rooms if r in kept and r in graph.rooms}
     in_room_events = sum(len(graph.edges_of_node(r)) for r in chosen)
     if len(view.events) <= in_room_events:
         events = {ev for ev in view.events if graph.events[ev].room in chosen}
@@ -123,7 +123,7 @@ def object_prune(view: View, objects: Iterable[int]) -> View:
     (an object of O_Q with no event in G' is not kept, as the formula says).
     """
     graph, kept = view.graph, view.spatial
-    chosen = [o for o in objects if o in kept]
+    chosen = [o for o in objects if o in kept and o in graph.objects]
     events = {ev for o in chosen for ev in graph.events_of(o) if ev in view.events}
     return view.with_nodes(_spatial_linked(view, events), events)
 

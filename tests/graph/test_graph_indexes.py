@@ -1,0 +1,97 @@
+"""The graph's indexes answer exactly what a scan of its records answers."""
+
+from __future__ import annotations
+
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from eggraph.clock import format_wall, parse_wall
+from eggraph.errors import EggError, GraphError
+from eggraph.graph import EventGroundingGraph, ObservationPose, Pose
+from tests.graph.random_graphs import S, graphs
+
+BASE = 1_750_000_000 * S
+
+
+@settings(max_examples=80, deadline=None)
+@given(graph=graphs, a=st.integers(-200, 900), b=st.integers(-200, 900), t=st.integers(-10, 900))
+def test_window_and_adjacency_queries_match_a_scan(
+    graph: EventGroundingGraph, a: int, b: int, t: int
+) -> None:
+    lo, hi = BASE + min(a, b) * S, BASE + max(a, b) * S
+    events = graph.events.values()
+    assert sorted(graph.events_within(lo, hi)) == sorted(
+        e.id for e in events if lo <= e.start and e.end <= hi
+    )
+    assert sorted(graph.events_overlapping(lo, hi)) == sorted(
+        e.id for e in events if e.start <= hi and e.end >= lo
+    )
+    for obj in graph.objects:
+        scan = {e.event for e in graph.event_edges.values() if e.node == obj}
+        assert set(graph.events_of(obj)) == scan
+    for room in graph.rooms:
+        assert set(graph.events_in_room(room)) == {e.id for e in events if e.room == room}
+        when = BASE + t * S
+        scan = {
+            e.child for e in graph.spatial_edges.values() if e.parent == room and e.valid_at(when)
+        }
+        assert set(graph.objects_in_room_at(room, when)) == scan
+    starts = [graph.events[i].start for i in graph.events_in_order()]
+    assert starts == sorted(starts)
+
+
+def test_events_added_out_of_order_are_indexed_by_start() -> None:
+    graph = EventGroundingGraph()
+    for start in (50, 10, 30, 10, 70):
+        graph.add_event(start * S, start * S + 5 * S, f"at {start}")
+    assert [graph.events[i].start // S for i in graph.events_in_order()] == [10, 10, 30, 50, 70]
+    assert sorted(graph.events[i].start // S for i in graph.events_within(10 * S, 35 * S)) == [
+        10,
+        10,
+        30,
+    ]
+
+
+def test_event_position_is_the_mean_camera_position() -> None:
+    graph = EventGroundingGraph()
+    poses = [ObservationPose(i * S, Pose((float(i), 2.0 * i, 1.0))) for i in range(3)]
+    event = graph.add_event(0, 2 * S, "looked", poses=poses)
+    assert event.position == pytest.approx((1.0, 2.0, 1.0))
+
+
+def test_ids_are_unique_across_node_kinds_and_names_are_unique() -> None:
+    graph = EventGroundingGraph()
+    room = graph.add_room("office")
+    mug = graph.add_object("red_mug_0", "mug")
+    event = graph.add_event(0, 1, "x", room=room.id, roles={mug.id: "used"})
+    assert len({room.id, mug.id, event.id}) == 3
+    with pytest.raises(GraphError, match="already exists"):
+        graph.add_object("red_mug_0", "mug")
+    with pytest.raises(GraphError, match="already used"):
+        graph.add_object("blue_mug_0", "mug", id=room.id)
+    with pytest.raises(GraphError, match="before it starts"):
+        graph.add_event(5, 1, "backwards")
+    with pytest.raises(GraphError, match="not an object node"):
+        graph.add_event(0, 1, "dangling", roles={999: "ghost"})
+
+
+def test_position_history_stays_sorted_and_answers_at_a_time() -> None:
+    graph = EventGroundingGraph()
+    mug = graph.add_object("mug_0", "mug")
+    for t, x in ((30, 3.0), (10, 1.0), (20, 2.0)):
+        mug.add_position(t * S, (x, 0.0, 0.0))
+    assert [p.t // S for p in mug.positions] == [10, 20, 30]
+    sample = mug.position_at(25 * S)
+    assert sample is not None
+    assert sample.position[0] == 2.0
+    assert mug.position_at(5 * S) is None
+    assert [p.position[0] for p in mug.positions_within(15 * S, 30 * S)] == [2.0, 3.0]
+
+
+def test_wall_clock_text_round_trips_in_the_scene_timezone() -> None:
+    ns = parse_wall("2025-07-21 15:30:00", "Europe/Helsinki")
+    assert format_wall(ns, "Europe/Helsinki") == "2025-07-21 15:30:00"
+    assert format_wall(ns, "UTC") == "2025-07-21 12:30:00"
+    with pytest.raises(EggError, match="unknown IANA timezone"):
+        EventGroundingGraph("Mars/Olympus")
