@@ -377,5 +377,5 @@ class EventGroundingGraph:
 
 
 def _vec(value: Iterable[float]) -> Vec3:
-    x, y, z = (float(v) for v in value)
-    return (x, y, z)
+    x, y, z = value
+    return (float(x), float(y), float(z))
