@@ -1,0 +1,1 @@
+"""LLM reasoning over OpenAI-compatible servers: client, structured output, planner, answerer."""
