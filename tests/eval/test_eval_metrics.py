@@ -9,6 +9,7 @@ from eggraph.eval.metrics import (
     BinaryCounts,
     LexicalJudge,
     Scored,
+    ScoredRow,
     binary_f1,
     duration_correct,
     interval_iou,
@@ -208,10 +209,8 @@ def test_time_points_may_also_be_given_in_ns() -> None:
 # -- summaries ------------------------------------------------------------------------------------
 
 
-def _row(
-    modality: Modality, gold: object, value: object
-) -> tuple[Modality, object, object, Scored]:
-    return modality, gold, value, score_answer(modality, gold, value)
+def _row(modality: Modality, gold: object, value: object) -> ScoredRow:
+    return ScoredRow(modality, gold, value, score_answer(modality, gold, value))
 
 
 def test_summary_reports_each_modality_and_a_all_as_the_mean_question_score() -> None:
@@ -236,3 +235,18 @@ def test_summary_reports_each_modality_and_a_all_as_the_mean_question_score() ->
 
 def test_summary_of_nothing_is_all_not_applicable() -> None:
     assert set(summarize([]).values()) == {None}
+
+
+def test_unanswerable_questions_reward_unknown_and_stay_out_of_modality_metrics() -> None:
+    abstained = score_answer(Modality.BINARY, None, None, answerable=False)
+    guessed = score_answer(Modality.BINARY, None, False, answerable=False)
+    assert (abstained.score, guessed.score) == (1.0, 0.0)
+    rows = [
+        ScoredRow(Modality.BINARY, None, None, abstained, answerable=False),
+        ScoredRow(Modality.BINARY, None, False, guessed, answerable=False),
+        _row(Modality.BINARY, False, False),
+    ]
+    summary = summarize(rows)
+    assert summary["A_unanswerable"] == 0.5
+    assert summary["F1_binary"] == 1.0  # only the answerable question, a true negative
+    assert summary["A_all"] == pytest.approx(2 / 3)

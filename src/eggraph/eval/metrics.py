@@ -23,7 +23,10 @@ F1 for node, 0/1 correctness for every other modality. (With Table II's modality
 28 binary, 18 node, 10 time — this weighting reproduces the paper's A^all to within 0.01.)
 
 An unknown answer (``Answer.confidence == 0``, or the modality's unknown value) scores 0 in every
-modality, even when the gold node list is empty. A predicted value that does not have the
+modality, even when the gold node list is empty. The exception is a question the memory cannot
+answer (the simulator marks it ``answerable: false``): there "unknown" is the right answer and
+scores 1, anything else 0. Such questions count in A^all and in their own A^unanswerable, never
+in their modality's metric (a binary question without a gold True/False has no place in F1). A predicted value that does not have the
 modality's form (a malformed time string, a node "list" that is a number) also scores 0 and is
 marked as a parse failure for the failure analysis.
 """
@@ -32,9 +35,9 @@ from __future__ import annotations
 
 import math
 from collections import Counter
-from collections.abc import Iterable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
-from typing import Any, Protocol
+from typing import Any, NamedTuple, Protocol
 
 from eggraph.clock import NS_PER_S, parse_wall
 from eggraph.errors import EggError
@@ -63,7 +66,7 @@ METRIC_OF_MODALITY: dict[Modality, str] = {
     Modality.POSITION: "A_position",
 }
 """The summary metric that each modality's questions feed (names as in Tables I–II)."""
-METRICS: tuple[str, ...] = ("A_all", *METRIC_OF_MODALITY.values())
+METRICS: tuple[str, ...] = ("A_all", *METRIC_OF_MODALITY.values(), "A_unanswerable")
 """Every accuracy metric of a summary, A^all first."""
 
 
@@ -112,6 +115,20 @@ class LexicalJudge:
         if set(wanted) <= set(said):
             return 1.0
         return token_f1(wanted, said)
+
+
+JUDGES: dict[str, Callable[[], Judge]] = {"lexical": LexicalJudge}
+"""S^text judges by name, for ``--judge`` (the LLM judge registers itself here)."""
+
+
+def get_judge(name: str) -> Judge:
+    """Return the judge called ``name``; raise ``EggError`` listing the known ones."""
+    factory = JUDGES.get(name)
+    if factory is None:
+        raise EggError(
+            f"unknown judge {name!r}; expected one of {', '.join(JUDGES)}", field="--judge"
+        )
+    return factory()
 
 
 def _plain_words(text: str) -> list[str]:
@@ -253,14 +270,19 @@ def score_answer(
     question: str = "",
     judge: Judge | None = None,
     timezone: str = "UTC",
+    answerable: bool = True,
 ) -> Scored:
     """Score one answer ``value`` against the ``gold`` answer of a question in ``modality``.
 
     ``gold`` has the modality's form as read by ``eggraph.eval.qa`` (times as wall-clock strings in
     the scene ``timezone``); ``value`` is ``Answer.value``. ``judge`` scores text (default
-    ``LexicalJudge``). Unknown answers and unreadable values score 0.
+    ``LexicalJudge``). Unknown answers and unreadable values score 0; when ``answerable`` is
+    False, an unknown answer scores 1 and any other 0.
     """
-    if is_unknown(modality, value, confidence):
+    unknown = is_unknown(modality, value, confidence)
+    if not answerable:
+        return Scored(float(unknown), unknown=unknown)
+    if unknown:
         return Scored(0.0, unknown=True)
     try:
         score = _score_known(modality, gold, value, question, judge or LexicalJudge(), timezone)
@@ -337,27 +359,40 @@ def as_position(value: Any) -> tuple[float, float, float]:
 # -- a set of questions ---------------------------------------------------------------------------
 
 
-def summarize(rows: Iterable[tuple[Modality, Any, Any, Scored]]) -> dict[str, float | None]:
-    """Return every metric of ``METRICS`` over (modality, gold, value, scored) rows.
+class ScoredRow(NamedTuple):
+    """One scored question as ``summarize`` reads it."""
 
-    A modality with no question gets None (the paper's ✗), and so does A^all for no question at all.
-    F1^binary is the corpus-level F1 of the binary rows, not a mean of per-question scores.
+    modality: Modality
+    gold: Any
+    value: Any
+    scored: Scored
+    answerable: bool = True
+
+
+def summarize(rows: Iterable[ScoredRow]) -> dict[str, float | None]:
+    """Return every metric of ``METRICS`` over scored rows.
+
+    A metric with no question gets None (the paper's ✗). F1^binary is the corpus-level F1 of the
+    answerable binary rows, not a mean of per-question scores.
     """
     listed = list(rows)
-    summary: dict[str, float | None] = {}
-    scores = [scored.score for _, _, _, scored in listed]
-    summary["A_all"] = sum(scores) / len(scores) if scores else None
+    summary: dict[str, float | None] = {"A_all": _mean([r.scored.score for r in listed])}
+    answerable = [r for r in listed if r.answerable]
     for modality, metric in METRIC_OF_MODALITY.items():
-        mine = [(gold, value, s) for m, gold, value, s in listed if m is modality]
+        mine = [r for r in answerable if r.modality is modality]
         if modality is Modality.BINARY:
-            pairs = [(bool(gold), _binary_prediction(value, s)) for gold, value, s in mine]
-            summary[metric] = binary_f1(pairs)
+            summary[metric] = binary_f1((bool(r.gold), _binary_prediction(r)) for r in mine)
         else:
-            summary[metric] = sum(s.score for _, _, s in mine) / len(mine) if mine else None
+            summary[metric] = _mean([r.scored.score for r in mine])
+    summary["A_unanswerable"] = _mean([r.scored.score for r in listed if not r.answerable])
     return summary
 
 
-def _binary_prediction(value: Any, scored: Scored) -> bool | None:
-    if scored.unknown or not scored.parsed:
+def _mean(values: Sequence[float]) -> float | None:
+    return sum(values) / len(values) if values else None
+
+
+def _binary_prediction(row: ScoredRow) -> bool | None:
+    if row.scored.unknown or not row.scored.parsed:
         return None
-    return bool(value)
+    return bool(row.value)

@@ -1,0 +1,107 @@
+"""``egg eval``: answer a QA set with every strategy and write the paper's tables (§VI)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import typer
+
+from eggraph.graph import EventGroundingGraph
+
+
+def register(app: typer.Typer) -> None:
+    """Add ``eval`` to the ``egg`` app."""
+
+    @app.command("eval")
+    def eval_command(
+        source: Path = typer.Argument(
+            ..., help="A graph file (native or reference JSON) or a dataset folder to build."
+        ),
+        qa: Path | None = typer.Option(
+            None,
+            "--qa",
+            help="QA set: query|modality|answer CSV or the simulator's JSONL "
+            "(default: SOURCE/questions.jsonl, else SOURCE/questions.csv).",
+        ),
+        strategy: list[str] | None = typer.Option(
+            None,
+            "--strategy",
+            "-s",
+            help="Strategy to run, repeatable: egg, egg-no-edges, egg-full, spatial-only, "
+            "event-only, caption-memory (default: all).",
+        ),
+        reasoner: str = typer.Option("offline", "--reasoner", help="Reasoner: offline | llm."),
+        judge: str = typer.Option("lexical", "--judge", help="S^text judge."),
+        trials: int = typer.Option(1, "--trials", min=1, help="Repetitions of every question."),
+        now: str | None = typer.Option(
+            None,
+            "--now",
+            help="When questions without their own 'now' are asked: 'YYYY-MM-DD HH:MM:SS' in "
+            "the scene timezone (default: the last observation).",
+        ),
+        timezone: str = typer.Option("UTC", help="Timezone of a reference file's wall times."),
+        out: Path = typer.Option(Path("results"), "--out", "-o", help="Output folder."),
+    ) -> None:
+        """Evaluate strategies on a QA set: per-question JSONL, summary, plots, failure analysis."""
+        from rich.console import Console
+        from rich.progress import Progress
+
+        from eggraph.cli.common import fail_on_egg_error
+        from eggraph.clock import coerce_time
+        from eggraph.eval.metrics import get_judge
+        from eggraph.eval.qa import load_qa
+        from eggraph.eval.report import print_summary, write_reports
+        from eggraph.eval.runner import DEFAULT_STRATEGIES, evaluate, get_reasoner
+        from eggraph.eval.strategies import get_strategy
+
+        console = Console()
+        with fail_on_egg_error():
+            chosen = [get_strategy(name) for name in (strategy or DEFAULT_STRATEGIES)]
+            text_judge = get_judge(judge)
+            qa_file = qa if qa is not None else _default_qa(source)
+            records = load_qa(qa_file)
+            graph = _graph_of(source, timezone)
+            asked_at = coerce_time(now, graph.timezone, field="--now") if now else None
+            brain = get_reasoner(reasoner)
+            total = len(chosen) * trials * len(records)
+            with Progress(console=console, transient=True) as progress:
+                task = progress.add_task("answering", total=total)
+                evaluation = evaluate(
+                    graph,
+                    records,
+                    brain,
+                    strategies=chosen,
+                    trials=trials,
+                    now=asked_at,
+                    judge=text_judge,
+                    header={"source": str(source), "qa": str(qa_file)},
+                    on_question=lambda: progress.advance(task),
+                )
+            summaries = write_reports(evaluation, out)
+        print_summary(summaries, console)
+        console.print(f"wrote {out}/: questions.jsonl, summary.md/.csv/.json, failures.md, *.png")
+
+
+def _default_qa(source: Path) -> Path:
+    """Return the QA set a dataset folder holds: questions.jsonl, else questions.csv."""
+    from eggraph.errors import EggError
+
+    for name in ("questions.jsonl", "questions.csv"):
+        if source.is_dir() and (source / name).is_file():
+            return source / name
+    raise EggError("no QA set given and none found in the source folder", field="--qa")
+
+
+def _graph_of(source: Path, timezone: str) -> EventGroundingGraph:
+    """Load a graph file, or build the graph of a dataset folder (``eggraph.ingest``)."""
+    from eggraph.errors import EggError
+
+    if source.is_dir():
+        from eggraph.ingest.builder import build_graph
+
+        return build_graph(source).graph
+    if source.is_file():
+        from eggraph.formats import load
+
+        return load(source, timezone=timezone)
+    raise EggError("no such graph file or dataset folder", file=source)

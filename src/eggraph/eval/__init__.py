@@ -1,0 +1,75 @@
+"""Evaluation (§VI): QA sets, the paper's metrics, strategies and baselines, runner, reports."""
+
+from eggraph.eval.metrics import (
+    JUDGES,
+    METRICS,
+    BinaryCounts,
+    Judge,
+    LexicalJudge,
+    Scored,
+    ScoredRow,
+    binary_f1,
+    get_judge,
+    node_f1,
+    score_answer,
+    summarize,
+)
+from eggraph.eval.qa import QARecord, load_qa, read_csv, read_jsonl
+from eggraph.eval.report import (
+    StrategySummary,
+    classify_failure,
+    evidence_nodes,
+    print_summary,
+    summarize_evaluation,
+    write_reports,
+)
+from eggraph.eval.runner import (
+    DEFAULT_STRATEGIES,
+    REASONERS,
+    Evaluation,
+    QuestionResult,
+    Reasoner,
+    evaluate,
+    get_reasoner,
+)
+from eggraph.eval.strategies import STRATEGIES, EdgelessView, Retrieval, Strategy, get_strategy
+from eggraph.eval.tokens import compression, count_tokens
+
+__all__ = [
+    "DEFAULT_STRATEGIES",
+    "JUDGES",
+    "METRICS",
+    "REASONERS",
+    "STRATEGIES",
+    "BinaryCounts",
+    "EdgelessView",
+    "Evaluation",
+    "Judge",
+    "LexicalJudge",
+    "QARecord",
+    "QuestionResult",
+    "Reasoner",
+    "Retrieval",
+    "Scored",
+    "ScoredRow",
+    "Strategy",
+    "StrategySummary",
+    "binary_f1",
+    "classify_failure",
+    "compression",
+    "count_tokens",
+    "evaluate",
+    "evidence_nodes",
+    "get_judge",
+    "get_reasoner",
+    "get_strategy",
+    "load_qa",
+    "node_f1",
+    "print_summary",
+    "read_csv",
+    "read_jsonl",
+    "score_answer",
+    "summarize",
+    "summarize_evaluation",
+    "write_reports",
+]

@@ -1,0 +1,335 @@
+"""The evaluation runner: every question × strategy × trial, scored, sized and timed (§VI).
+
+For each strategy and trial, each question is answered as the paper's pipeline does: the strategy
+retrieves what the reasoner is shown (G_Q, or captions), the reasoner's answerer (or the
+strategy's own) answers in the question's modality, and the answer is scored by
+``eggraph.eval.metrics``. Each result also records the size of what was shown (characters of its
+JSON, the compression against the full graph's JSON, and its GPT-4o tokens together with the
+question's), the wall-clock latency of retrieval + answer, and, for a failed answer, whether the
+evidence its truth facts name was still in G_Q (``eggraph.eval.report.classify_failure``).
+
+When a question is asked: its own ``now`` (the simulator's JSONL gives one), else the runner's
+``now``, else the graph's last observation. Everything but the latency is deterministic for
+deterministic reasoners: same inputs, same results.
+"""
+
+from __future__ import annotations
+
+import platform
+import time
+from collections.abc import Callable, Iterable, Sequence
+from dataclasses import dataclass, field
+from importlib import metadata
+from typing import Any
+
+from eggraph.clock import coerce_time, format_wall
+from eggraph.errors import EggError
+from eggraph.eval.metrics import Judge, LexicalJudge, score_answer
+from eggraph.eval.qa import QARecord, modality_counts
+from eggraph.eval.report import classify_failure, evidence_nodes, view_holds
+from eggraph.eval.strategies import Strategy, get_strategy
+from eggraph.eval.tokens import compression, count_tokens, json_text
+from eggraph.formats.reference import view_to_reference_dict
+from eggraph.graph import EventGroundingGraph
+from eggraph.prune import Planner
+from eggraph.reason.base import Answerer, Modality
+
+DEFAULT_STRATEGIES: tuple[str, ...] = (
+    "egg",
+    "egg-no-edges",
+    "egg-full",
+    "spatial-only",
+    "event-only",
+    "caption-memory",
+)
+"""Table II's rows (EGG and its ablations) then Table I's baselines."""
+
+
+@dataclass(frozen=True)
+class Reasoner:
+    """A planner (selects I_Q) and an answerer (answers over G_Q) under one name (§V-B)."""
+
+    name: str
+    planner: Planner
+    answerer: Answerer
+
+
+def _offline() -> Reasoner:
+    from eggraph.reason.offline import OfflineAnswerer, OfflinePlanner
+
+    return Reasoner("offline", OfflinePlanner(), OfflineAnswerer())
+
+
+REASONERS: dict[str, Callable[[], Reasoner]] = {"offline": _offline}
+"""Reasoner factories by name, for ``--reasoner`` (the LLM reasoner registers itself here)."""
+
+
+def get_reasoner(name: str) -> Reasoner:
+    """Return the reasoner called ``name``; raise ``EggError`` listing the known ones."""
+    factory = REASONERS.get(name)
+    if factory is None:
+        known = ", ".join(REASONERS)
+        raise EggError(f"unknown reasoner {name!r}; expected one of {known}", field="--reasoner")
+    return factory()
+
+
+@dataclass(frozen=True)
+class QuestionResult:
+    """One answered question of one strategy and trial, as a line of ``questions.jsonl``.
+
+    Sizes: ``context_chars`` is |json(shown)|, ``compression`` is 1 − that / |json(G)|,
+    ``tokens`` counts o200k_base tokens of the question plus the JSON shown. ``needed`` are the
+    node ids the truth facts name, ``missing`` those of them not in G_Q; ``failure`` is None for
+    a passed question, else "parse", "pruning", "reasoning" or "unclassified".
+    """
+
+    strategy: str
+    reasoner: str
+    trial: int
+    index: int
+    question: str
+    modality: Modality
+    intent: str | None
+    answerable: bool
+    now: str
+    gold: Any
+    answer: Any
+    confidence: float
+    explanation: str
+    evidence: tuple[int, ...]
+    score: float
+    unknown: bool
+    parsed: bool
+    failure: str | None
+    needed: tuple[int, ...]
+    missing: tuple[int, ...]
+    context_chars: int
+    compression: float
+    tokens: int
+    latency_s: float
+    usage: dict[str, int] = field(default_factory=dict)
+
+    def to_json(self) -> dict[str, Any]:
+        """Return the JSON-ready record (tuples as lists, the modality by name)."""
+        return {
+            "strategy": self.strategy,
+            "reasoner": self.reasoner,
+            "trial": self.trial,
+            "index": self.index,
+            "question": self.question,
+            "modality": self.modality.value,
+            "intent": self.intent,
+            "answerable": self.answerable,
+            "now": self.now,
+            "gold": _plain(self.gold),
+            "answer": _plain(self.answer),
+            "confidence": self.confidence,
+            "explanation": self.explanation,
+            "evidence": list(self.evidence),
+            "score": self.score,
+            "unknown": self.unknown,
+            "parsed": self.parsed,
+            "failure": self.failure,
+            "needed": list(self.needed),
+            "missing": list(self.missing),
+            "context_chars": self.context_chars,
+            "compression": self.compression,
+            "tokens": self.tokens,
+            "latency_s": self.latency_s,
+            "usage": dict(self.usage),
+        }
+
+
+def _plain(value: Any) -> Any:
+    if isinstance(value, (list, tuple)):
+        return [_plain(v) for v in value]
+    return value
+
+
+@dataclass
+class Evaluation:
+    """All results of one run, with the reproducibility header every output carries."""
+
+    header: dict[str, Any]
+    rows: list[QuestionResult]
+    skipped: dict[str, int]
+    """Questions not scored per strategy (modalities it cannot answer by construction)."""
+
+
+def evaluate(
+    graph: EventGroundingGraph,
+    records: Sequence[QARecord],
+    reasoner: Reasoner,
+    *,
+    strategies: Iterable[str | Strategy] = DEFAULT_STRATEGIES,
+    trials: int = 1,
+    now: int | None = None,
+    judge: Judge | None = None,
+    header: dict[str, Any] | None = None,
+    on_question: Callable[[], None] | None = None,
+) -> Evaluation:
+    """Answer and score every question with every strategy, ``trials`` times each.
+
+    Args:
+        graph: the EGG G to ask.
+        records: the QA set.
+        reasoner: planner + answerer (``get_reasoner``).
+        strategies: names (``eggraph.eval.strategies.STRATEGIES``) or strategy objects.
+        trials: repetitions (the paper averages 5 trials of its LLM runs).
+        now: when questions without their own ``now`` are asked (ns); default: the graph's
+            last observation.
+        judge: the S^text judge (default ``LexicalJudge``).
+        header: extra reproducibility facts to record (dataset, QA file, ...).
+        on_question: called after each answered or skipped question (progress bars).
+    """
+    if trials < 1:
+        raise EggError(f"trials must be at least 1, got {trials}", field="--trials")
+    chosen = [get_strategy(s) if isinstance(s, str) else s for s in strategies]
+    if not chosen:
+        raise EggError("no strategy to evaluate", field="--strategy")
+    text_judge = judge or LexicalJudge()
+    default_now = now if now is not None else (graph.last_observation() or 0)
+    full_chars = len(json_text(view_to_reference_dict(graph.view())))
+    needed_of = [evidence_nodes(r.facts, graph) for r in records]
+    rows: list[QuestionResult] = []
+    skipped: dict[str, int] = {}
+    for strategy in chosen:
+        skipped[strategy.name] = 0
+        for trial in range(trials):
+            for record, needed in zip(records, needed_of, strict=True):
+                if record.modality in strategy.skips:
+                    skipped[strategy.name] += 1
+                else:
+                    asked_at = _when(record, graph, default_now)
+                    rows.append(
+                        _ask(
+                            graph,
+                            record,
+                            strategy,
+                            reasoner,
+                            trial,
+                            asked_at,
+                            text_judge,
+                            full_chars,
+                            needed,
+                        )
+                    )
+                if on_question is not None:
+                    on_question()
+    run_header = make_header(
+        graph,
+        records,
+        reasoner=reasoner.name,
+        strategies=[s.name for s in chosen],
+        trials=trials,
+        now=default_now,
+        judge=text_judge.name,
+        extra=header,
+    )
+    return Evaluation(run_header, rows, skipped)
+
+
+def _when(record: QARecord, graph: EventGroundingGraph, default: int) -> int:
+    if record.now is None:
+        return default
+    return coerce_time(record.now, graph.timezone, field=f"line {record.line}: now")
+
+
+def _ask(
+    graph: EventGroundingGraph,
+    record: QARecord,
+    strategy: Strategy,
+    reasoner: Reasoner,
+    trial: int,
+    now: int,
+    judge: Judge,
+    full_chars: int,
+    needed: frozenset[int],
+) -> QuestionResult:
+    began = time.perf_counter()
+    shown = strategy.retrieve(graph, record.question, reasoner.planner, now)
+    answerer = shown.answerer or reasoner.answerer
+    answer = answerer.answer(record.question, record.modality, shown.view, now)
+    latency = time.perf_counter() - began
+    scored = score_answer(
+        record.modality,
+        record.answer,
+        answer.value,
+        confidence=answer.confidence,
+        question=record.question,
+        judge=judge,
+        timezone=graph.timezone,
+        answerable=record.answerable,
+    )
+    context = json_text(shown.context)
+    return QuestionResult(
+        strategy=strategy.name,
+        reasoner=reasoner.name,
+        trial=trial,
+        index=record.index,
+        question=record.question,
+        modality=record.modality,
+        intent=record.intent,
+        answerable=record.answerable,
+        now=format_wall(now, graph.timezone),
+        gold=record.answer,
+        answer=answer.value,
+        confidence=answer.confidence,
+        explanation=answer.explanation,
+        evidence=tuple(answer.evidence),
+        score=scored.score,
+        unknown=scored.unknown,
+        parsed=scored.parsed,
+        failure=None
+        if scored.passed
+        else classify_failure(needed, shown.view, parsed=scored.parsed),
+        needed=tuple(sorted(needed)),
+        missing=tuple(sorted(n for n in needed if not view_holds(shown.view, n))),
+        context_chars=len(context),
+        compression=compression(len(context), full_chars),
+        tokens=count_tokens(record.question) + count_tokens(context),
+        latency_s=latency,
+        usage=dict(answer.usage),
+    )
+
+
+VERSIONED_PACKAGES = ("eggraph", "numpy", "quicktok-v1", "lemminflect", "matplotlib")
+
+
+def make_header(
+    graph: EventGroundingGraph,
+    records: Sequence[QARecord],
+    *,
+    reasoner: str,
+    strategies: Sequence[str],
+    trials: int,
+    now: int,
+    judge: str,
+    extra: dict[str, Any] | None = None,
+) -> dict[str, Any]:
+    """Return the reproducibility header: seed, versions, strategies, reasoner, now, the data."""
+    seeds = sorted({r.seed for r in records if r.seed is not None})
+    versions = {"python": platform.python_version()}
+    for package in VERSIONED_PACKAGES:
+        try:
+            versions[package] = metadata.version(package)
+        except metadata.PackageNotFoundError:
+            versions[package] = "not installed"
+    return {
+        "seed": seeds[0] if len(seeds) == 1 else (seeds or None),
+        "versions": versions,
+        "strategies": list(strategies),
+        "reasoner": reasoner,
+        "judge": judge,
+        "trials": trials,
+        "now": format_wall(now, graph.timezone),
+        "timezone": graph.timezone,
+        "graph": {
+            "rooms": len(graph.rooms),
+            "objects": len(graph.objects),
+            "events": len(graph.events),
+        },
+        "questions": len(records),
+        "modalities": modality_counts(records),
+        **(extra or {}),
+    }
