@@ -208,3 +208,19 @@ class FakeChatServer:
                 """Keep the test output quiet."""
 
         return Handler
+
+
+def by_schema(replies: Mapping[str, Any]) -> Responder:
+    """Return a responder answering each request by its ``json_schema`` name (stage1, ...).
+
+    A value is the reply object (sent as JSON) or a ``Step``.
+    """
+
+    def respond(body: dict[str, Any]) -> Step:
+        name = ((body.get("response_format") or {}).get("json_schema") or {}).get("name", "")
+        value = replies.get(name)
+        if value is None:
+            return error(418, f"fake server: no scripted reply for schema {name!r}")
+        return value if isinstance(value, Step) else reply_json(value)
+
+    return respond

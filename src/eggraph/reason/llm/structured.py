@@ -132,7 +132,8 @@ def strict_schema(model: type[BaseModel]) -> dict[str, Any]:
     """Return ``model``'s JSON schema in the form strict ``json_schema`` mode accepts.
 
     Every object gets ``additionalProperties: false`` and all its properties required (optional
-    fields are already ``anyOf [..., null]``); defaults are dropped (strict mode refuses them);
+    fields are already ``anyOf [..., null]``); defaults (which strict mode refuses) and titles are
+    dropped;
     ``$ref``s to ``$defs`` are inlined (our models are not recursive), so no server has to
     resolve references or accept keywords beside a ``$ref``.
     """
@@ -161,6 +162,7 @@ def strict_schema(model: type[BaseModel]) -> dict[str, Any]:
         if not isinstance(node, dict):
             return
         node.pop("default", None)
+        node.pop("title", None)  # pydantic's titles repeat the property names: tokens for nothing
         properties = node.get("properties")
         if isinstance(properties, dict):
             node["additionalProperties"] = False
