@@ -170,6 +170,17 @@ def test_text_score_uses_the_given_judge_and_clamps_it() -> None:
     assert score_answer(Modality.TEXT, "x", "y", judge=Generous()).score == 1.0
 
 
+def test_a_failing_judge_is_not_mistaken_for_an_unreadable_answer() -> None:
+    class Broken:
+        name = "broken"
+
+        def score(self, question: str, gold: str, answer: str) -> float:
+            raise TypeError("the judge itself failed")
+
+    with pytest.raises(TypeError, match="judge itself"):
+        score_answer(Modality.TEXT, "x", "y", judge=Broken())
+
+
 # -- one question, unknowns, parse failures -------------------------------------------------------
 
 

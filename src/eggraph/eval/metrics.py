@@ -284,20 +284,19 @@ def score_answer(
         return Scored(float(unknown), unknown=unknown)
     if unknown:
         return Scored(0.0, unknown=True)
-    try:
-        score = _score_known(modality, gold, value, question, judge or LexicalJudge(), timezone)
-    except (EggError, TypeError, ValueError):
-        return Scored(0.0, unknown=False, parsed=False)
-    return Scored(score, unknown=False)
-
-
-def _score_known(
-    modality: Modality, gold: Any, value: Any, question: str, judge: Judge, timezone: str
-) -> float:
     if modality is Modality.TEXT:
         if not isinstance(value, str):
-            raise TypeError("text answer is not a string")
-        return min(1.0, max(0.0, float(judge.score(question, str(gold), value))))
+            return Scored(0.0, unknown=False, parsed=False)
+        score = float((judge or LexicalJudge()).score(question, str(gold), value))
+        return Scored(min(1.0, max(0.0, score)), unknown=False)
+    try:
+        return Scored(_score_form(modality, gold, value, timezone), unknown=False)
+    except (EggError, TypeError, ValueError):
+        return Scored(0.0, unknown=False, parsed=False)
+
+
+def _score_form(modality: Modality, gold: Any, value: Any, timezone: str) -> float:
+    """Score a non-text answer; raise TypeError/ValueError/EggError when it has the wrong form."""
     if modality is Modality.BINARY:
         if not isinstance(value, bool):
             raise TypeError("binary answer is not a bool")

@@ -33,11 +33,10 @@ import json
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-from datetime import datetime
 from pathlib import Path
 from typing import Any
 
-from eggraph.clock import WALL_FORMAT
+from eggraph.clock import parse_wall
 from eggraph.errors import EggError
 from eggraph.reason.base import Modality
 
@@ -229,7 +228,7 @@ def _gold_from_json(file: Path, number: int, modality: Modality, value: Any) -> 
         if not _is_list(value) or len(value) != 2 or not all(isinstance(v, str) for v in value):
             raise _bad(file, number, "answer", f"interval must be [start, end], got {value!r}")
         start, end = _wall(file, number, value[0]), _wall(file, number, value[1])
-        if _parse_naive(end) < _parse_naive(start):
+        if parse_wall(end, "UTC") < parse_wall(start, "UTC"):
             raise _bad(file, number, "answer", f"interval ends before it starts: {value!r}")
         return (start, end)
     if modality is Modality.DURATION:
@@ -250,18 +249,15 @@ def _is_number(value: Any) -> bool:
 
 
 def _wall(file: Path, number: int, text: str) -> str:
+    """Return the stripped wall-clock string; its zone is the graph's, so check only the form."""
     stripped = text.strip()
     try:
-        _parse_naive(stripped)
-    except ValueError:
+        parse_wall(stripped, "UTC")
+    except EggError:
         raise _bad(
             file, number, "answer", f"expected 'YYYY-MM-DD HH:MM:SS', got {text!r}"
         ) from None
     return stripped
-
-
-def _parse_naive(text: str) -> datetime:
-    return datetime.strptime(text, WALL_FORMAT)
 
 
 def _modality(file: Path, number: int, text: str) -> Modality:

@@ -30,9 +30,8 @@ from typing import TYPE_CHECKING, Any
 from rich.console import Console
 from rich.table import Table
 
-from eggraph.clock import parse_wall
 from eggraph.errors import EggError, LookupFailed
-from eggraph.eval.metrics import METRICS, Scored, ScoredRow, summarize
+from eggraph.eval.metrics import METRICS, Scored, ScoredRow, as_ns, summarize
 from eggraph.formats.io import write_atomic
 from eggraph.graph import EventGroundingGraph, View
 
@@ -97,16 +96,10 @@ def _event_of_span(graph: EventGroundingGraph, start: Any, end: Any) -> int | No
 
 
 def _as_time(value: Any, timezone: str) -> int | None:
-    if isinstance(value, bool):
+    try:
+        return as_ns(value, timezone)
+    except (EggError, TypeError):
         return None
-    if isinstance(value, int):
-        return value
-    if isinstance(value, str):
-        try:
-            return parse_wall(value, timezone)
-        except EggError:
-            return None
-    return None
 
 
 def view_holds(view: View, node: int) -> bool:

@@ -27,22 +27,15 @@ from eggraph.errors import EggError
 from eggraph.eval.metrics import Judge, LexicalJudge, score_answer
 from eggraph.eval.qa import QARecord, modality_counts
 from eggraph.eval.report import classify_failure, evidence_nodes, view_holds
-from eggraph.eval.strategies import Strategy, get_strategy
+from eggraph.eval.strategies import STRATEGIES, Strategy, get_strategy
 from eggraph.eval.tokens import compression, count_tokens, json_text
 from eggraph.formats.reference import view_to_reference_dict
 from eggraph.graph import EventGroundingGraph
 from eggraph.prune import Planner
 from eggraph.reason.base import Answerer, Modality
 
-DEFAULT_STRATEGIES: tuple[str, ...] = (
-    "egg",
-    "egg-no-edges",
-    "egg-full",
-    "spatial-only",
-    "event-only",
-    "caption-memory",
-)
-"""Table II's rows (EGG and its ablations) then Table I's baselines."""
+DEFAULT_STRATEGIES: tuple[str, ...] = tuple(STRATEGIES)
+"""Every registered strategy: Table II's rows (EGG and its ablations), then Table I's baselines."""
 
 
 @dataclass(frozen=True)

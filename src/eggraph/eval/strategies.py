@@ -21,7 +21,7 @@ of their view (``eggraph.formats.reference.view_to_reference_dict``).
 from __future__ import annotations
 
 from collections.abc import Callable, Iterable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any, Protocol
 
 from eggraph.errors import EggError
@@ -158,7 +158,7 @@ class CaptionMemoryStrategy:
 
     name: str = "caption-memory"
     skips: frozenset[Modality] = frozenset({Modality.NODE})
-    _memory: CaptionMemory | None = None
+    _memory: CaptionMemory | None = field(default=None, repr=False, compare=False)
 
     def memory(self, graph: EventGroundingGraph) -> CaptionMemory:
         """Return the caption memory of ``graph``, building it on first use."""

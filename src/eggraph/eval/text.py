@@ -3,7 +3,9 @@
 Both need the same notion of "the content words of a sentence": the judge compares a generated
 answer with the gold one (S^text, paper §VI-A), and the ReMEmbR-like caption memory ranks captions
 against a question by word overlap (§VI-B). Keeping one normaliser means a word that counts as a
-match for one counts for the other.
+match for one counts for the other. It is deliberately separate from the offline reasoner's
+(``eggraph.reason.offline.text``): a judge that shared the reasoner's reading of words would score
+the reasoner's own normalisation mistakes as right.
 
 The rules, in order:
 

@@ -32,7 +32,7 @@ def encode(text: str) -> list[int]:
 
 def count_tokens(text: str) -> int:
     """Return the number of GPT-4o (o200k_base) tokens in ``text``."""
-    return len(_encoder().encode_ordinary(text))
+    return len(encode(text))
 
 
 def json_text(obj: Any) -> str:
