@@ -23,8 +23,9 @@ BoolArray = npt.NDArray[np.bool_]
 def polygons_of(raw: Any, *, field: str = "mask") -> list[npt.NDArray[np.int32]]:
     """Return the polygons in ``raw`` (one ``[[x, y], ...]`` or a list of them) as int arrays.
 
-    Coordinates are rounded to the nearest pixel. Raises ``DatasetError`` (naming ``field``)
-    for anything that is not a list of at least three finite 2-D vertices.
+    Coordinates are rounded to the nearest pixel. One or two vertices are a valid (point or line)
+    outline of a sliver, as a contour tracer writes it. Raises ``DatasetError`` (naming
+    ``field``) for anything that is not a non-empty list of finite 2-D vertices.
     """
     if not isinstance(raw, (list, tuple)) or not raw:
         raise DatasetError("mask is empty or not a list of [x, y] vertices", field=field)
@@ -40,10 +41,8 @@ def polygons_of(raw: Any, *, field: str = "mask") -> list[npt.NDArray[np.int32]]
             raise DatasetError(
                 f"mask vertices must be [x, y] pairs, got shape {points.shape}", field=field
             )
-        if len(points) < 3:
-            raise DatasetError(
-                f"a mask polygon needs at least 3 vertices, got {len(points)}", field=field
-            )
+        if not len(points):
+            raise DatasetError("mask polygon has no vertices", field=field)
         if not np.isfinite(points).all():
             raise DatasetError("mask has a NaN or infinite vertex", field=field)
         polygons.append(np.rint(points).astype(np.int32))

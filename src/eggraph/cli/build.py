@@ -1,0 +1,86 @@
+"""``egg build``: an EGG from an EGG-layout dataset (or the simulator's output), §V-A."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import typer
+from rich.console import Console
+
+from eggraph.errors import DatasetError
+
+
+def register(app: typer.Typer) -> None:
+    """Add ``build`` to the ``egg`` app."""
+
+    @app.command()
+    def build(
+        dataset: Path = typer.Argument(
+            ..., help="Dataset folder (batch_<n>/ event YAMLs, odometry, frames)."
+        ),
+        output: Path = typer.Option(
+            ..., "--output", "-o", help="Graph file to write (atomically)."
+        ),
+        camera: Path | None = typer.Option(
+            None, "--camera", help="Camera intrinsics YAML (default: DATASET/camera.yaml)."
+        ),
+        timezone: str | None = typer.Option(
+            None,
+            "--timezone",
+            help="Scene IANA timezone (default: DATASET/scene.yaml's, else UTC).",
+        ),
+        reid: str = typer.Option(
+            "name",
+            "--reid",
+            help="Re-identification: 'name' (names are identities) or 'appearance'.",
+        ),
+        captioner: str = typer.Option(
+            "offline", "--captioner", help="Captioner for objects and events (registered name)."
+        ),
+        append: bool = typer.Option(
+            False,
+            "--append",
+            help="Add new batches to the graph in OUTPUT instead of rebuilding it.",
+        ),
+        format: str = typer.Option(
+            "native", "--format", help="Output format: native or reference."
+        ),
+        workers: int | None = typer.Option(
+            None, "--workers", min=1, help="Threads measuring events."
+        ),
+        progress: bool = typer.Option(
+            True, "--progress/--no-progress", help="Show a progress bar."
+        ),
+        verbose: bool = typer.Option(False, "--verbose", "-v", help="Print every warning."),
+    ) -> None:
+        """Build (or with --append, extend) an Event-Grounding Graph from robot observations."""
+        from eggraph.cli.common import fail_on_egg_error
+        from eggraph.formats import load, save
+        from eggraph.ingest import build_graph
+
+        with fail_on_egg_error():
+            graph = load(output) if append and output.exists() else None
+            report = build_graph(
+                dataset,
+                camera=camera,
+                timezone=timezone,
+                reid=reid,
+                captioner=captioner,
+                graph=graph,
+                progress=progress,
+                workers=workers,
+            )
+            for skipped in report.skipped:
+                print(f"egg: skipped {skipped.item}: {skipped.reason}", file=sys.stderr)
+            if verbose:
+                for warning in report.warnings:
+                    print(f"egg: warning: {warning}", file=sys.stderr)
+            if report.events_added == 0 and report.skipped and not report.graph.events:
+                raise DatasetError(
+                    f"no event could be built ({len(report.skipped)} skipped); {output} not written",
+                    file=dataset,
+                )
+            save(report.graph, output, format=format)
+        Console().print(report.summary())
+        typer.echo(f"wrote {output}")

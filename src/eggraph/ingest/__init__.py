@@ -1,0 +1,14 @@
+"""Building an EGG from robot observations: EGG-layout datasets and simulator records (§V-A)."""
+
+from eggraph.ingest.builder import build_graph
+from eggraph.ingest.observe import EventObservation, Sighting
+from eggraph.ingest.report import BuildReport, SightingRecord, Skipped
+
+__all__ = [
+    "BuildReport",
+    "EventObservation",
+    "Sighting",
+    "SightingRecord",
+    "Skipped",
+    "build_graph",
+]

@@ -1,0 +1,260 @@
+"""The EGG dataset layout on disk: what each file holds, validated at the edge (§V-A).
+
+A dataset folder holds ``scene.yaml`` (the scene's IANA ``timezone``), a camera YAML
+(``camera.yaml``: fx, fy, cx, cy, width, height), optionally ``object_captions.json``
+(``{object name: caption}``), and batch folders ``batch_1/``, ``batch_2/``, … Each batch holds one
+YAML per event and an image-odometry JSON ``{frame_id: {"timestamp": ns, "base_odom": [[x, y, z],
+[qx, qy, qz, qw]], "camera_odom": [...]}}`` in the map frame (``camera_odom`` is the camera's
+optical frame). An event YAML names its frames and objects::
+
+    clip_path, image_path, image_odometry_file, from_frame, to_frame, location,
+    event_description, first_person_mask,
+    objects_of_interest: {name: {object_class, first_frame, last_frame,
+                                 first_mask, last_mask, description}}
+
+Colour frames are ``<image_path>/color/color_frame_NNNN.png`` and depth frames
+``<image_path>/depth/depth_frame_NNNN.npy`` (float32 metres, 0 = no return). Relative paths in an
+event YAML are looked up beside the YAML, then in its batch's parent (the dataset root), so a
+dataset can be moved as a whole.
+
+``truth.json`` is never read here: it is the simulator's answer key, for measuring only.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import re
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import yaml
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
+
+from eggraph.errors import DatasetError
+from eggraph.graph import ObservationPose, Pose
+
+CAMERA_FILE = "camera.yaml"
+SCENE_FILE = "scene.yaml"
+CAPTIONS_FILE = "object_captions.json"
+_BATCH = re.compile(r"^batch_(\d+)$")
+
+
+class ObjectOfInterest(BaseModel):
+    """One involved object of an event: its class, first/last masked frames and role text."""
+
+    model_config = ConfigDict(extra="ignore")
+
+    object_class: str
+    first_frame: int
+    last_frame: int
+    first_mask: list[Any]
+    last_mask: list[Any]
+    description: str = ""
+
+
+class EventFile(BaseModel):
+    """An event YAML of the EGG layout (one per event)."""
+
+    model_config = ConfigDict(extra="ignore")
+
+    clip_path: str | None = None
+    image_path: str
+    image_odometry_file: str
+    from_frame: int
+    to_frame: int
+    location: str = Field(min_length=1)
+    event_description: str | None = None
+    first_person_mask: Any = None
+    objects_of_interest: dict[str, ObjectOfInterest]
+
+    @field_validator("objects_of_interest", mode="before")
+    @classmethod
+    def _none_is_empty(cls, value: Any) -> Any:
+        return {} if value is None else value
+
+
+class _Odom(BaseModel):
+    model_config = ConfigDict(extra="ignore")
+
+    timestamp: int
+    base_odom: tuple[tuple[float, float, float], tuple[float, float, float, float]] | None = None
+    camera_odom: tuple[tuple[float, float, float], tuple[float, float, float, float]]
+
+
+@dataclass(frozen=True, slots=True)
+class FrameOdometry:
+    """A frame's timestamp (ns) and the robot's base and camera-optical poses in the map."""
+
+    frame: int
+    timestamp: int
+    camera: Pose
+    base: Pose | None
+
+    def observation(self) -> ObservationPose:
+        """Return the graph's ``ObservationPose`` for this frame."""
+        return ObservationPose(self.timestamp, self.camera, self.base)
+
+
+def _where(error: ValidationError) -> tuple[str, str]:
+    """Return (dotted key path, message) of a pydantic error's first problem."""
+    first = error.errors()[0]
+    key = ".".join(str(part) for part in first["loc"]) or "(top level)"
+    if first["type"] == "missing":
+        return key, "missing key"
+    return key, f"{first['msg']} (got {first.get('input')!r})"
+
+
+def read_yaml(path: Path) -> Any:
+    """Return the parsed YAML at ``path``; unreadable or malformed → ``DatasetError``."""
+    try:
+        return yaml.safe_load(path.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise DatasetError("no such file", file=path) from None
+    except (OSError, UnicodeDecodeError) as err:
+        raise DatasetError(f"cannot read: {err}", file=path) from err
+    except yaml.YAMLError as err:
+        raise DatasetError(f"not valid YAML: {err}".replace("\n", " "), file=path) from err
+
+
+def read_json_file(path: Path) -> Any:
+    """Return the parsed JSON at ``path``; unreadable or malformed → ``DatasetError``."""
+    try:
+        return json.loads(path.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise DatasetError("no such file", file=path) from None
+    except (OSError, UnicodeDecodeError) as err:
+        raise DatasetError(f"cannot read: {err}", file=path) from err
+    except json.JSONDecodeError as err:
+        raise DatasetError(f"malformed JSON at line {err.lineno}: {err.msg}", file=path) from err
+
+
+def parse_event_file(path: Path) -> tuple[EventFile, str]:
+    """Return the validated event YAML at ``path`` and a digest of its bytes.
+
+    The digest (SHA-256, 16 hex digits) identifies the event for ``--append``: the same file
+    ingested twice, under any path, is recognised. A missing key or a value of the wrong type
+    → ``DatasetError`` naming the file and the dotted key (``objects_of_interest.mug.first_mask``).
+    """
+    try:
+        raw = path.read_bytes()
+    except OSError as err:
+        raise DatasetError(f"cannot read: {err.strerror or err}", file=path) from err
+    try:
+        data = yaml.safe_load(raw)
+    except yaml.YAMLError as err:
+        raise DatasetError(f"not valid YAML: {err}".replace("\n", " "), file=path) from err
+    if not isinstance(data, dict):
+        raise DatasetError("an event YAML must hold a mapping", file=path)
+    try:
+        event = EventFile.model_validate(data)
+    except ValidationError as err:
+        key, message = _where(err)
+        raise DatasetError(message, file=path, field=key) from None
+    if event.to_frame < event.from_frame:
+        raise DatasetError(
+            f"to_frame {event.to_frame} is before from_frame {event.from_frame}",
+            file=path,
+            field="to_frame",
+        )
+    return event, hashlib.sha256(raw).hexdigest()[:16]
+
+
+def parse_odometry(path: Path) -> dict[int, FrameOdometry]:
+    """Return the image odometry at ``path`` by frame id.
+
+    Each entry needs ``timestamp`` (ns) and ``camera_odom`` (``[[x, y, z], [qx, qy, qz, qw]]``);
+    ``base_odom`` is optional. A bad entry → ``DatasetError`` naming the frame and key.
+    """
+    data = read_json_file(path)
+    if not isinstance(data, dict):
+        raise DatasetError("image odometry must map frame ids to poses", file=path)
+    frames: dict[int, FrameOdometry] = {}
+    for key, value in data.items():
+        try:
+            frame = int(key)
+        except ValueError:
+            raise DatasetError(f"frame id {key!r} is not an integer", file=path) from None
+        try:
+            odom = _Odom.model_validate(value)
+        except ValidationError as err:
+            where, message = _where(err)
+            raise DatasetError(message, file=path, field=f"{key}.{where}") from None
+        (cx, cy, cz), cq = odom.camera_odom
+        base = None
+        if odom.base_odom is not None:
+            (bx, by, bz), bq = odom.base_odom
+            base = Pose((bx, by, bz), bq)
+        frames[frame] = FrameOdometry(frame, odom.timestamp, Pose((cx, cy, cz), cq), base)
+    return frames
+
+
+def color_frame(image_dir: Path, frame: int) -> Path:
+    """Return the path of colour frame ``frame`` under an event's ``image_path``."""
+    return image_dir / "color" / f"color_frame_{frame:04d}.png"
+
+
+def depth_frame(image_dir: Path, frame: int) -> Path:
+    """Return the path of depth frame ``frame`` under an event's ``image_path``."""
+    return image_dir / "depth" / f"depth_frame_{frame:04d}.npy"
+
+
+def resolve(reference: str, event_path: Path) -> Path:
+    """Return the file ``reference`` names, seen from the event YAML at ``event_path``.
+
+    Absolute paths are taken as they are; relative ones are tried beside the YAML, then in the
+    dataset root (the batch folder's parent); the first that exists wins, else the first.
+    """
+    path = Path(reference)
+    if path.is_absolute():
+        return path
+    candidates = [event_path.parent / path, event_path.parent.parent / path]
+    return next((c for c in candidates if c.exists()), candidates[0])
+
+
+@dataclass(frozen=True)
+class Layout:
+    """A discovered EGG-layout dataset: its root, batches and event files in name order."""
+
+    root: Path
+    batches: tuple[tuple[str, tuple[Path, ...]], ...]
+
+    @property
+    def event_count(self) -> int:
+        """Return how many event YAMLs the batches hold."""
+        return sum(len(files) for _, files in self.batches)
+
+    def timezone(self) -> str | None:
+        """Return ``scene.yaml``'s ``timezone``, or None without the file."""
+        path = self.root / SCENE_FILE
+        if not path.exists():
+            return None
+        data = read_yaml(path)
+        if not isinstance(data, dict) or not isinstance(data.get("timezone"), str):
+            raise DatasetError("expected a timezone name", file=path, field="timezone")
+        return str(data["timezone"])
+
+    def captions(self) -> dict[str, str]:
+        """Return ``object_captions.json`` (object name → caption), or {} without the file."""
+        path = self.root / CAPTIONS_FILE
+        if not path.exists():
+            return {}
+        data = read_json_file(path)
+        if not isinstance(data, dict) or not all(isinstance(v, str) for v in data.values()):
+            raise DatasetError("expected a mapping of object name to caption", file=path)
+        return {str(k): v for k, v in data.items()}
+
+
+def discover(root: Path) -> Layout:
+    """Return the batches (``batch_<n>/``, in numeric order) and their event YAMLs under ``root``."""
+    if not root.is_dir():
+        raise DatasetError("dataset folder does not exist", file=root)
+    batches = []
+    for folder in root.iterdir():
+        match = _BATCH.match(folder.name)
+        if match and folder.is_dir():
+            events = tuple(sorted(p for p in folder.iterdir() if p.suffix in {".yaml", ".yml"}))
+            batches.append((int(match.group(1)), folder.name, events))
+    batches.sort()
+    return Layout(root, tuple((name, events) for _, name, events in batches))
