@@ -14,7 +14,7 @@ app = typer.Typer(
     pretty_exceptions_enable=False,
 )
 
-COMMAND_MODULES: tuple[str, ...] = ("core", "eval")
+COMMAND_MODULES: tuple[str, ...] = ("core", "eval", "build")
 
 for _module in COMMAND_MODULES:
     importlib.import_module(f"eggraph.cli.{_module}").register(app)
