@@ -1,0 +1,149 @@
+"""``Memory``: ask an Event-Grounding Graph questions, with a pluggable reasoner (§V-B).
+
+One call runs the paper's whole reasoning pipeline: the planner picks T_Q and L_Q (stage 1) and
+O_Q and E_Q (stage 2), the staged strategy prunes G to G_Q (``eggraph.prune.plan_and_prune``), and
+the answerer answers over G_Q in the requested modality. Reasoners are looked up by name in a
+registry (``"offline"`` is built in; the LLM reasoners register ``"llm"`` and ``"agent"``), or
+passed in directly. A question never raises: whatever goes wrong becomes the modality's unknown
+value with confidence 0 and the reason.
+"""
+
+from __future__ import annotations
+
+import logging
+from collections.abc import Callable
+from dataclasses import dataclass
+from datetime import datetime
+from time import time_ns
+
+from eggraph.clock import coerce_time
+from eggraph.errors import EggError, ReasonerError
+from eggraph.graph import EventGroundingGraph
+from eggraph.prune import Planner, StagedOptions, StagedResult, plan_and_prune
+from eggraph.reason.base import Answer, Answerer, Modality
+
+log = logging.getLogger(__name__)
+
+
+@dataclass(frozen=True)
+class Reasoner:
+    """A planner and an answerer that work together (they may share state, e.g. a cache)."""
+
+    planner: Planner
+    answerer: Answerer
+    modality_detector: Callable[[str], Modality] | None = None
+
+
+ReasonerFactory = Callable[[EventGroundingGraph], Reasoner]
+REASONERS: dict[str, ReasonerFactory] = {}
+"""Reasoner factories by name; ``register_reasoner`` adds one."""
+
+
+def register_reasoner(name: str, factory: ReasonerFactory) -> None:
+    """Make ``factory`` available as ``Memory(graph, reasoner=name)`` (replaces a same name)."""
+    REASONERS[name] = factory
+
+
+def _offline(graph: EventGroundingGraph) -> Reasoner:
+    from eggraph.reason.offline import (
+        OfflineAnswerer,
+        OfflineEngine,
+        OfflinePlanner,
+        detect_modality,
+    )
+
+    engine = OfflineEngine()
+    return Reasoner(OfflinePlanner(engine), OfflineAnswerer(engine), detect_modality)
+
+
+register_reasoner("offline", _offline)
+
+
+class Memory:
+    """A robot's memory: an ``EventGroundingGraph`` that answers questions.
+
+    Args:
+        graph: the graph to ask.
+        reasoner: the name of a registered reasoner (default "offline").
+        planner, answerer: override the reasoner's planner or answerer.
+        options: switches of the staged strategy (the paper's by default).
+
+    Example:
+        >>> memory = Memory(graph)
+        >>> memory.ask("Where is the red mug?").value
+        'kitchen'
+    """
+
+    def __init__(
+        self,
+        graph: EventGroundingGraph,
+        *,
+        reasoner: str = "offline",
+        planner: Planner | None = None,
+        answerer: Answerer | None = None,
+        options: StagedOptions | None = None,
+    ) -> None:
+        factory = REASONERS.get(reasoner)
+        if factory is None:
+            names = ", ".join(sorted(REASONERS))
+            raise ReasonerError(
+                f"unknown reasoner {reasoner!r}; expected one of {names}", field="reasoner"
+            )
+        base = factory(graph)
+        self.graph = graph
+        self.reasoner = reasoner
+        self.planner: Planner = planner or base.planner
+        self.answerer: Answerer = answerer or base.answerer
+        self._detect = base.modality_detector or _default_detector()
+        self.options = options
+        self.last_result: StagedResult | None = None
+
+    def now_of(self, now: int | str | datetime | None) -> int:
+        """Return ``now`` in ns: as given, or the graph's last observation, or the clock."""
+        if now is None:
+            last = self.graph.last_observation()
+            return last if last is not None else time_ns()
+        return coerce_time(now, self.graph.timezone, field="now")
+
+    def detect_modality(self, question: str) -> Modality:
+        """Return the modality ``question`` asks for when the caller names none."""
+        try:
+            return self._detect(question)
+        except Exception:
+            log.exception("modality detection failed for %r", question)
+            return Modality.TEXT
+
+    def ask(
+        self,
+        question: str,
+        modality: Modality | str | None = None,
+        now: int | str | datetime | None = None,
+    ) -> Answer:
+        """Answer ``question`` in ``modality`` (detected when None) as of ``now``.
+
+        ``now`` is ns, an aware datetime, or ``"YYYY-MM-DD HH:MM:SS"`` in the scene timezone; it
+        defaults to the graph's last observation. Never raises for a question: a bad ``now`` or
+        modality, an unanswerable or unparseable question all give the unknown value.
+        """
+        wanted = Modality.TEXT
+        try:
+            if isinstance(modality, str):
+                modality = Modality.parse(modality)
+            wanted = modality if modality is not None else self.detect_modality(question)
+            if not question or not question.strip():
+                return Answer.unknown(wanted, "empty question")
+            moment = self.now_of(now)
+            result = plan_and_prune(self.graph, question, self.planner, moment, self.options)
+            self.last_result = result
+            return self.answerer.answer(question, wanted, result.view, moment)
+        except EggError as err:
+            return Answer.unknown(wanted, err.one_line())
+        except Exception as err:
+            log.exception("answering %r failed", question)
+            return Answer.unknown(wanted, f"internal error: {type(err).__name__}: {err}")
+
+
+def _default_detector() -> Callable[[str], Modality]:
+    from eggraph.reason.offline import detect_modality
+
+    return detect_modality

@@ -1,0 +1,1061 @@
+"""``OfflineAnswerer``: answers a question by executing it as graph operations over G_Q (§V-B).
+
+The paper's third phase serializes G_Q and asks an LLM; its failure analysis (§VI-D) finds most
+errors there — misread questions and hallucinated nodes or edges. This answerer instead runs the
+question's intent as queries: the events of G_Q that satisfy the question's clause (window, rooms,
+activity, objects, anchor), then the operation the focus names — exists, count, which/list,
+first/last, most/least frequent or longest, before/after/immediately after, duration, location at
+a time, last seen, appearance (the object's caption I^i), state, what happened to an object.
+Every value it returns is read from a node or edge that exists, and the answer lists their ids.
+
+G_Q holds the events and the objects linked to them. Questions about where an object is, or
+what a room contains, also read the spatial layer (rooms, spatial edges E^S, position histories
+V^i) of the objects the question named: F^O and F^T keep only objects that took part in an
+event (§IV-B), and an object that has not been touched is still in its room.
+"""
+
+from __future__ import annotations
+
+import math
+from collections import Counter
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+from eggraph.clock import NS_PER_S, format_wall
+from eggraph.graph import EventGroundingGraph, EventNode, ObjectNode, View
+from eggraph.reason.base import Answer, Modality, unknown_value
+from eggraph.reason.offline.engine import OfflineEngine
+from eggraph.reason.offline.grounding import GraphIndex
+from eggraph.reason.offline.intent import Analysis, Focus
+from eggraph.reason.offline.lexicon import COLOURS, MATERIALS, PATTERNS
+from eggraph.reason.offline.selection import (
+    anchor_events,
+    best_candidates,
+    best_rooms,
+    clause_events,
+    role_objects,
+    room_is_predicate,
+)
+
+
+@dataclass
+class _Result:
+    """An answer under construction: a value per modality family plus its evidence."""
+
+    text: str | None = None
+    boolean: bool | None = None
+    nodes: list[str] | None = None
+    time: int | None = None
+    interval: tuple[int, int] | None = None
+    duration: float | None = None
+    position: tuple[float, float, float] | None = None
+    confidence: float = 1.0
+    nodes_used: list[int] = field(default_factory=list)
+    edges_used: list[int] = field(default_factory=list)
+    because: str = ""
+
+
+class _UnanswerableError(Exception):
+    """Raised inside the answerer to return the modality's unknown value with a reason."""
+
+
+class OfflineAnswerer:
+    """An ``Answerer`` that executes the question over G_Q; zero LLM tokens.
+
+    Args:
+        engine: the shared engine; give the planner the same one to read each question once.
+    """
+
+    def __init__(self, engine: OfflineEngine | None = None) -> None:
+        self.engine = engine or OfflineEngine()
+
+    def answer(self, question: str, modality: Modality, view: View, now: int) -> Answer:
+        """Return the answer to ``question`` in ``modality`` over G_Q = ``view`` at ``now`` (ns)."""
+        graph = view.graph
+        analysis = self.engine.analysis(graph, question, now)
+        index = self.engine.index(graph)
+        try:
+            result = _Solver(analysis, view, index, now, modality).solve()
+        except _UnanswerableError as reason:
+            return Answer.unknown(modality, str(reason))
+        return _render(result, modality, analysis, graph)
+
+
+# -- solving -----------------------------------------------------------------------------------
+
+
+class _Solver:
+    def __init__(
+        self, a: Analysis, view: View, index: GraphIndex, now: int, modality: Modality
+    ) -> None:
+        self.a = a
+        self.view = view
+        self.index = index
+        self.graph = index.graph
+        self.tz = self.graph.timezone
+        self.now = now
+        self.modality = modality
+        self.predicate_rooms = room_is_predicate(a)
+
+    # The instant the question is about: an explicit one, the end of its window, or now.
+    def moment(self) -> int:
+        t = self.a.time
+        if t.point is not None:
+            return t.point
+        if t.end is not None:
+            return min(t.end, self.now)
+        return self.now
+
+    def window(self) -> tuple[int | None, int | None] | None:
+        t = self.a.time
+        if t.start is None and t.end is None:
+            return None
+        return t.start, t.end
+
+    # -- events satisfying the question --------------------------------------------------------
+
+    def events(self) -> list[EventNode]:
+        """Return the events of G_Q that satisfy the main clause and the anchor relation."""
+        a = self.a
+        scores = clause_events(
+            a.main,
+            self.view,
+            self.index,
+            rooms=not self.predicate_rooms,
+            window=self.window(),
+            target=a.target,
+        )
+        events = sorted((self.graph.events[e] for e in scores), key=lambda e: (e.start, e.id))
+        if (
+            a.time.point is not None
+            and a.time.start is None
+            and a.focus
+            in (
+                Focus.ACTIVITY,
+                Focus.OBJECT,
+                Focus.ROOM,
+                Focus.YESNO,
+                Focus.INTERVAL,
+                Focus.DURATION,
+            )
+        ):
+            at = [e for e in events if e.start <= a.time.point <= e.end]
+            if not at and events:
+                nearest = min(events, key=lambda e: _gap(e, a.time.point or 0))
+                if _gap(nearest, a.time.point) <= 10 * 60 * NS_PER_S:
+                    at = [nearest]
+            events = at
+        if a.relation is not None and a.anchor is not None:
+            events = self._relate(events)
+        self.scores = scores
+        return events
+
+    def _relate(self, events: list[EventNode]) -> list[EventNode]:
+        a = self.a
+        anchors = sorted(
+            (self.graph.events[e] for e in anchor_events(a, self.view, self.index)),
+            key=lambda e: (e.start, e.id),
+        )
+        if not anchors:
+            raise _UnanswerableError(
+                "the event the question refers to (before/after/while) is not in the graph"
+            )
+        self.anchor_ids = [e.id for e in anchors]
+        many = a.focus in (Focus.YESNO, Focus.COUNT) and not a.immediate
+        chosen = (
+            anchors
+            if many
+            else [anchors[0] if a.order == "first" and not a.immediate else anchors[-1]]
+        )
+        anchor_set = {e.id for e in anchors}
+        kept: dict[int, EventNode] = {}
+        for anchor in chosen:
+            if a.relation == "after":
+                later = [
+                    e
+                    for e in events
+                    if e.id not in anchor_set and e.start >= anchor.start and e.end >= anchor.end
+                ]
+                if a.immediate:
+                    later = later[:1]
+                kept.update((e.id, e) for e in later)
+            elif a.relation == "before":
+                earlier = [
+                    e
+                    for e in events
+                    if e.id not in anchor_set and e.end <= anchor.end and e.start <= anchor.start
+                ]
+                if a.immediate:
+                    earlier = earlier[-1:]
+                kept.update((e.id, e) for e in earlier)
+            else:
+                kept.update(
+                    (e.id, e) for e in events if e.start <= anchor.end and e.end >= anchor.start
+                )
+        self.chosen_anchor = chosen[-1]
+        return sorted(kept.values(), key=lambda e: (e.start, e.id))
+
+    def pick_event(self, events: list[EventNode], r: _Result) -> EventNode:
+        """Return the one event a question about a single occasion means."""
+        a = self.a
+        if not events:
+            raise _UnanswerableError(self.why_no_events())
+        if a.rank is not None and a.rank_by == "duration":
+            longest = max(events, key=_length)
+            return longest if a.rank == "most" else min(events, key=_length)
+        if a.order == "first":
+            return events[0]
+        if a.order == "last" or len(events) == 1:
+            return events[-1]
+        if a.relation == "before":
+            return events[-1]
+        if a.relation == "after":
+            return events[0]
+        r.confidence = min(r.confidence, 0.6)
+        return events[-1]
+
+    def why_no_events(self) -> str:
+        a = self.a
+        parts = []
+        if a.target is not None and not a.target.generic and not a.target.candidates:
+            return f"no object in the graph matches '{a.target.text}'"
+        if a.main.concepts:
+            parts.append("'" + " ".join(c.text for c in a.main.concepts) + "'")
+        if a.main.mentions:
+            parts.append("involving " + ", ".join(m.text for m in a.main.mentions if not m.generic))
+        if a.main.room_words:
+            parts.append("in " + ", ".join(a.main.room_words))
+        if a.time.bounded:
+            parts.append("in the time asked about")
+        what = " ".join(p for p in parts if p) or "matching the question"
+        return f"no event {what} was observed"
+
+    # -- objects ------------------------------------------------------------------------------
+
+    def target_ids(self) -> set[int]:
+        t = self.a.target
+        return best_candidates(t) if t is not None and not t.generic else set()
+
+    def landmark_ids(self) -> set[int]:
+        out: set[int] = set()
+        for m in self.a.landmarks:
+            out |= best_candidates(m)
+        return out
+
+    def objects_of(self, events: Sequence[EventNode]) -> dict[int, list[int]]:
+        """Return object id → events among ``events``, restricted to the target class."""
+        a = self.a
+        exclude = self.landmark_ids()
+        found = role_objects(self.index, [e.id for e in events], a.main, exclude)
+        targets = self.target_ids()
+        if a.target is not None and not a.target.generic:
+            found = {o: evs for o, evs in found.items() if o in targets}
+        return found
+
+    def select_objects(self, r: _Result) -> list[int]:
+        """Return the objects a which/what question asks for, best first."""
+        a = self.a
+        graph = self.graph
+        targets = self.target_ids()
+        if a.target is not None and not a.target.generic and not targets:
+            raise _UnanswerableError(f"no object in the graph matches '{a.target.text}'")
+        activity = bool(
+            a.main.concepts
+            or a.main.light
+            or a.anchor is not None
+            or a.time.bounded
+            or (a.main.rooms and not self.predicate_rooms)
+            or a.order
+            or a.rank
+        )
+        if not activity:
+            if self.predicate_rooms:
+                rooms = best_rooms(a.main.rooms)
+                t = self.moment()
+                inside = {o for room in rooms for o in graph.objects_in_room_at(room, t)}
+                pool = inside & targets if targets else inside
+                for room in rooms:
+                    for edge in graph.children_edges(room):
+                        if edge.child in pool and edge.valid_at(t):
+                            r.edges_used.append(edge.id)
+                r.nodes_used += sorted(rooms)
+                r.because = f"objects contained in {self._room_names(rooms)} at {self._wall(t)}"
+                return sorted(pool, key=lambda o: graph.objects[o].name)
+            pool = targets if targets else set(self.view.object_ids)
+            r.because = "objects of the graph that match the description"
+            return sorted(pool, key=lambda o: graph.objects[o].name)
+        events = self.events()
+        used = self.objects_of(events)
+        if a.negated:
+            pool = (
+                (targets or set(self.view.object_ids) or set(graph.objects))
+                - set(used)
+                - self.landmark_ids()
+            )
+            r.because = "objects of the description that took part in none of the events " + _ids(
+                events
+            )
+            return sorted(pool, key=lambda o: graph.objects[o].name)
+        if not used:
+            raise _UnanswerableError(self.why_no_events())
+        r.nodes_used += [e.id for e in events]
+        if a.rank is not None:
+            if a.rank_by == "duration":
+                score = {
+                    o: sum(graph.events[ev].duration_ns for ev in evs) for o, evs in used.items()
+                }
+            else:
+                score = {o: len(set(evs)) for o, evs in used.items()}
+            if a.rank == "least" and targets:
+                for o in targets:
+                    score.setdefault(o, 0)
+            best = max(score.values()) if a.rank == "most" else min(score.values())
+            chosen = [o for o, s in score.items() if s == best]
+            if len(chosen) > 1:
+                r.confidence = min(r.confidence, 0.5)
+            r.because = f"{'most' if a.rank == 'most' else 'least'} {'time' if a.rank_by == 'duration' else 'often'} in events {_ids(events)}"
+            return sorted(chosen, key=lambda o: graph.objects[o].name)
+        if a.order is not None:
+            ordered = sorted(
+                (
+                    (
+                        min(graph.events[ev].start for ev in evs),
+                        max(graph.events[ev].start for ev in evs),
+                        o,
+                    )
+                    for o, evs in used.items()
+                ),
+            )
+            if a.order == "first":
+                first_t = ordered[0][0]
+                chosen = [o for t0, _, o in ordered if t0 == first_t]
+            else:
+                last_t = max(t1 for _, t1, _ in ordered)
+                chosen = [o for _, t1, o in ordered if t1 == last_t]
+            r.because = f"the {a.order} of events {_ids(events)}"
+            return sorted(chosen, key=lambda o: graph.objects[o].name)
+        r.because = f"objects taking part in events {_ids(events)}"
+        return sorted(used, key=lambda o: graph.objects[o].name)
+
+    def one_object(self, r: _Result) -> ObjectNode:
+        """Return the single object the question is about (merged with its activity if any)."""
+        a = self.a
+        targets = self.target_ids()
+        if a.target is None or a.target.generic:
+            if a.main.concepts or a.rank or a.order:
+                chosen = self.select_objects(r)
+                if chosen:
+                    return self.graph.objects[chosen[0]]
+            raise _UnanswerableError("the question names no object the graph holds")
+        if not targets:
+            raise _UnanswerableError(f"no object in the graph matches '{a.target.text}'")
+        if len(targets) > 1 or a.main.concepts or a.rank or a.anchor is not None:
+            if a.main.concepts or a.rank or a.order or a.anchor is not None or a.main.light:
+                try:
+                    chosen = self.select_objects(r)
+                except _UnanswerableError:
+                    chosen = []
+                if chosen:
+                    if len(chosen) > 1:
+                        r.confidence = min(r.confidence, 0.6)
+                    return self.graph.objects[chosen[0]]
+            if len(targets) > 1:
+                r.confidence = min(r.confidence, 0.5)
+                latest = max(targets, key=lambda o: self._last_seen(self.graph.objects[o]))
+                return self.graph.objects[latest]
+        return self.graph.objects[next(iter(targets))]
+
+    # -- the spatial layer ---------------------------------------------------------------------
+
+    def room_at(self, obj: ObjectNode, t: int, r: _Result) -> int | None:
+        graph = self.graph
+        valid = [e for e in graph.parent_edges(obj.id) if e.valid_at(t) and e.parent in graph.rooms]
+        if valid:
+            edge = max(valid, key=lambda e: e.start)
+            r.edges_used.append(edge.id)
+            return edge.parent
+        before = [e for e in graph.parent_edges(obj.id) if e.start <= t and e.parent in graph.rooms]
+        if before:
+            edge = max(before, key=lambda e: e.start)
+            r.edges_used.append(edge.id)
+            r.confidence = min(r.confidence, 0.7)
+            return edge.parent
+        events = [graph.events[ev] for ev in graph.events_of(obj.id) if graph.events[ev].start <= t]
+        located = [e for e in events if e.room is not None]
+        if located:
+            last = max(located, key=lambda e: e.end)
+            r.nodes_used.append(last.id)
+            r.confidence = min(r.confidence, 0.7)
+            return last.room
+        sample = obj.position_at(t)
+        if sample is not None:
+            return _room_containing(graph, sample.position)
+        return None
+
+    def _last_seen(self, obj: ObjectNode, before: int | None = None) -> int:
+        limit = self.now if before is None else before
+        times = [s.t for s in obj.positions if s.t <= limit]
+        times += [
+            self.graph.events[ev].end
+            for ev in self.graph.events_of(obj.id)
+            if self.graph.events[ev].end <= limit
+        ]
+        return max(times) if times else -1
+
+    # -- the focus operations ----------------------------------------------------------------
+
+    def solve(self) -> _Result:
+        a = self.a
+        r = _Result()
+        handler = {
+            Focus.YESNO: self.yesno,
+            Focus.COUNT: self.count,
+            Focus.OBJECT: self.objects,
+            Focus.ROOM: self.room,
+            Focus.LOCATION: self.location,
+            Focus.TIME: self.time,
+            Focus.INTERVAL: self.time,
+            Focus.DURATION: self.duration,
+            Focus.SINCE: self.since,
+            Focus.APPEARANCE: self.appearance,
+            Focus.ACTIVITY: self.activity,
+            Focus.HISTORY: self.history,
+            Focus.STATE: self.state,
+        }[a.focus]
+        handler(r)
+        return r
+
+    def yesno(self, r: _Result) -> None:
+        a = self.a
+        graph = self.graph
+        target = a.target
+        if target is not None and not target.generic and not target.candidates:
+            r.boolean = a.negated
+            r.because = f"no object in the graph matches '{target.text}'"
+            r.confidence = 0.8
+            return
+        if a.state is not None and target is not None and not a.main.concepts:
+            obj = self.one_object(r)
+            state = _state_at(obj, self.moment())
+            if state is not None:
+                r.boolean = (state.lower() == a.state) != a.negated
+                r.nodes_used.append(obj.id)
+                r.because = (
+                    f"{obj.name} (node {obj.id}) was '{state}' at {self._wall(self.moment())}"
+                )
+                return
+        if self.predicate_rooms and target is not None:
+            rooms = best_rooms(a.main.rooms)
+            hits: list[int] = []
+            for oid in best_candidates(target):
+                obj = graph.objects[oid]
+                if a.time.start is not None or (a.time.end is not None and a.time.point is None):
+                    lo, hi = a.time.start, a.time.end
+                    for e in graph.parent_edges(oid):
+                        if (
+                            e.parent in rooms
+                            and (hi is None or e.start <= hi)
+                            and (lo is None or e.end is None or e.end >= lo)
+                        ):
+                            hits.append(e.id)
+                    in_room = bool(hits)
+                else:
+                    found = self.room_at(obj, self.moment(), r)
+                    in_room = found in rooms
+                if in_room:
+                    r.nodes_used.append(oid)
+                    break
+            r.boolean = bool(r.nodes_used) != a.negated
+            r.edges_used += hits
+            r.nodes_used += sorted(rooms)
+            r.because = (
+                f"{target.text} {'was' if r.boolean != a.negated else 'was not'} in "
+                f"{self._room_names(rooms)} at the time asked about"
+            )
+            return
+        events = self.events()
+        if a.focus is Focus.YESNO and a.rank is not None and target is not None:
+            chosen = self.select_objects(r)
+            r.boolean = bool(set(chosen) & best_candidates(target)) != a.negated
+            r.because = "the most used object is " + ", ".join(
+                graph.objects[o].name for o in chosen
+            )
+            return
+        exists = bool(events)
+        r.boolean = exists != a.negated
+        if events:
+            r.nodes_used += [e.id for e in events[-3:]]
+            objs = self.target_ids() | self.landmark_ids()
+            r.edges_used += [
+                edge.id
+                for e in events[-3:]
+                for edge in graph.edges_of_event(e.id)
+                if edge.node in objs
+            ]
+            r.confidence = min(1.0, max(self.scores.get(e.id, 1.0) for e in events))
+            r.because = f"event {_cite(events[-1], self.tz)} matches"
+        else:
+            r.because = self.why_no_events()
+
+    def count(self, r: _Result) -> None:
+        a = self.a
+        graph = self.graph
+        if a.count_of == "events":
+            events = self.events()
+            n = len(events)
+            r.nodes_used += [e.id for e in events]
+            r.because = f"{n} matching events: {_ids(events)}"
+        elif a.count_of == "rooms":
+            events = self.events()
+            rooms = {e.room for e in events if e.room is not None}
+            n = len(rooms)
+            r.nodes_used += sorted(rooms)
+            r.because = f"rooms of events {_ids(events)}"
+        else:
+            try:
+                chosen = self.select_objects(r)
+            except _UnanswerableError as why:
+                chosen = []
+                r.because = str(why)
+            n = len(chosen)
+            r.nodes_used += chosen
+            if chosen:
+                r.because = f"{n} objects: " + ", ".join(
+                    f"{graph.objects[o].name} ({o})" for o in chosen
+                )
+        r.text = str(n)
+        r.duration = None
+
+    def objects(self, r: _Result) -> None:
+        chosen = self.select_objects(r)
+        r.nodes = [self.graph.objects[o].name for o in chosen]
+        r.nodes_used = chosen + [n for n in r.nodes_used if n not in chosen]
+        r.text = ", ".join(r.nodes) if r.nodes else "none"
+        if len(chosen) == 1:
+            r.position = self._position(self.graph.objects[chosen[0]], self.moment())
+
+    def room(self, r: _Result) -> None:
+        a = self.a
+        events = self.events()
+        if not events:
+            raise _UnanswerableError(self.why_no_events())
+        located = [e for e in events if e.room is not None]
+        if not located:
+            raise _UnanswerableError(f"events {_ids(events)} have no room")
+        if a.rank is not None:
+            tally: Counter[int] = Counter()
+            for e in located:
+                tally[e.room or 0] += (e.end - e.start) if a.rank_by == "duration" else 1
+            ranked = tally.most_common()
+            room = ranked[0][0] if a.rank == "most" else ranked[-1][0]
+            event = next(e for e in reversed(located) if e.room == room)
+        else:
+            rooms_seen = {e.room for e in located}
+            if len(rooms_seen) == 1 and a.order is None:
+                event = located[-1]
+            else:
+                event = self.pick_event(located, r)
+            room = event.room or 0
+        r.text = self.graph.rooms[room].name
+        r.nodes_used += [event.id, room]
+        r.edges_used += [e.id for e in self.graph.edges_of_event(event.id) if e.kind == "location"]
+        r.position = event.position or self.graph.rooms[room].position
+        if a.target is not None and not a.target.generic:
+            targets = self.target_ids()
+            for oid in targets:
+                if any(edge.node == oid for edge in self.graph.edges_of_event(event.id)):
+                    sample = self.graph.objects[oid].position_at(event.end)
+                    if sample is not None:
+                        r.position = sample.position
+        r.time = event.start
+        r.interval = (event.start, event.end)
+        r.because = f"event {_cite(event, self.tz)} happened in {r.text} (room {room})"
+
+    def location(self, r: _Result) -> None:
+        a = self.a
+        obj = self.one_object(r)
+        if a.anchor is not None:
+            self.events()
+            anchor = getattr(self, "chosen_anchor", None)
+            if anchor is None:
+                raise _UnanswerableError("the event the question refers to is not in the graph")
+            t = (
+                anchor.start - 1
+                if a.relation == "before"
+                else (anchor.end if a.relation == "after" else (anchor.start + anchor.end) // 2)
+            )
+        elif (a.seen and a.order == "last") or (
+            a.seen and a.time.point is None and not a.time.bounded
+        ):
+            t = self._last_seen(obj, self.moment())
+            if t < 0:
+                raise _UnanswerableError(f"{obj.name} was never observed")
+        elif not a.copula and (a.main.concepts or a.main.light):
+            events = [
+                e
+                for e in self.events()
+                if any(edge.node == obj.id for edge in self.graph.edges_of_event(e.id))
+            ]
+            if events:
+                event = self.pick_event(events, r)
+                t = event.end
+                r.nodes_used.append(event.id)
+            else:
+                t = self.moment()
+        else:
+            t = self.moment()
+        room = self.room_at(obj, t, r)
+        r.nodes_used.append(obj.id)
+        r.position = self._position(obj, t)
+        r.time = t
+        if room is None:
+            if r.position is None:
+                raise _UnanswerableError(
+                    f"where {obj.name} was at {self._wall(t)} was not observed"
+                )
+            r.text = "at " + _fmt_position(r.position)
+            r.because = f"{obj.name} (node {obj.id}) was at {r.text} at {self._wall(t)}"
+            return
+        r.nodes_used.append(room)
+        r.text = self.graph.rooms[room].name
+        r.because = f"{obj.name} (node {obj.id}) was in {r.text} (room {room}) at {self._wall(t)}"
+
+    def time(self, r: _Result) -> None:
+        a = self.a
+        target = a.target
+        if (
+            a.seen
+            and target is not None
+            and not target.generic
+            and not a.main.concepts
+            and not a.main.light
+            and a.anchor is None
+        ):
+            obj = self.one_object(r)
+            if a.order == "first":
+                times = [s.t for s in obj.positions] + [
+                    self.graph.events[ev].start for ev in self.graph.events_of(obj.id)
+                ]
+                t = min(times) if times else -1
+            else:
+                t = self._last_seen(obj, self.moment())
+            if t < 0:
+                raise _UnanswerableError(f"{obj.name} was never observed")
+            r.time = t
+            r.interval = (t, t)
+            r.nodes_used.append(obj.id)
+            r.because = f"{obj.name} (node {obj.id}) was {'first' if a.order == 'first' else 'last'} observed at {self._wall(t)}"
+            return
+        if self.predicate_rooms and target is not None:
+            obj = self.one_object(r)
+            rooms = best_rooms(a.main.rooms)
+            edges = sorted(
+                (e for e in self.graph.parent_edges(obj.id) if e.parent in rooms),
+                key=lambda e: e.start,
+            )
+            if not edges:
+                raise _UnanswerableError(f"{obj.name} was never in {self._room_names(rooms)}")
+            edge = edges[-1] if a.order != "first" else edges[0]
+            r.time = edge.start
+            r.interval = (edge.start, edge.end if edge.end is not None else self.now)
+            r.edges_used.append(edge.id)
+            r.nodes_used += [obj.id, edge.parent]
+            r.because = f"spatial edge {edge.id} puts {obj.name} in {self.graph.rooms[edge.parent].name} from {self._wall(edge.start)}"
+            return
+        events = self.events()
+        event = self.pick_event(events, r)
+        r.time = event.start
+        r.interval = (event.start, event.end)
+        r.duration = (event.end - event.start) / NS_PER_S
+        r.nodes_used.append(event.id)
+        r.edges_used += self._edges_to_targets(event)
+        r.because = f"event {_cite(event, self.tz)}"
+
+    def duration(self, r: _Result) -> None:
+        a = self.a
+        target = a.target
+        if self.predicate_rooms and target is not None:
+            obj = self.one_object(r)
+            rooms = best_rooms(a.main.rooms)
+            lo = a.time.start
+            hi = min(a.time.end, self.now) if a.time.end is not None else self.now
+            total = 0
+            for e in self.graph.parent_edges(obj.id):
+                if e.parent not in rooms:
+                    continue
+                s, t = e.start, (e.end if e.end is not None else self.now)
+                s, t = max(s, lo) if lo is not None else s, min(t, hi)
+                if t > s:
+                    total += t - s
+                    r.edges_used.append(e.id)
+            if not r.edges_used:
+                raise _UnanswerableError(f"{obj.name} was never in {self._room_names(rooms)}")
+            r.duration = total / NS_PER_S
+            r.nodes_used += [obj.id, *sorted(rooms)]
+            r.because = f"spatial edges {r.edges_used} of {obj.name} in {self._room_names(rooms)}"
+            return
+        events = self.events()
+        if not events:
+            raise _UnanswerableError(self.why_no_events())
+        if a.total or (
+            len(events) > 1 and a.order is None and a.relation is None and a.rank is None
+        ):
+            total = sum(e.end - e.start for e in _merge_overlaps(events))
+            r.duration = total / NS_PER_S
+            r.nodes_used += [e.id for e in events]
+            r.because = f"events {_ids(events)} last {_fmt_duration(r.duration)} in all"
+            if not a.total:
+                r.confidence = 0.7
+            return
+        event = self.pick_event(events, r)
+        r.duration = (event.end - event.start) / NS_PER_S
+        r.interval = (event.start, event.end)
+        r.nodes_used.append(event.id)
+        r.because = f"event {_cite(event, self.tz)} lasted {_fmt_duration(r.duration)}"
+
+    def since(self, r: _Result) -> None:
+        a = self.a
+        target = a.target
+        if a.seen and target is not None and not target.generic and not a.main.concepts:
+            obj = self.one_object(r)
+            t = self._last_seen(obj)
+            if t < 0:
+                raise _UnanswerableError(f"{obj.name} was never observed")
+            r.nodes_used.append(obj.id)
+        else:
+            events = self.events()
+            if a.order is None:
+                a.order = "last"
+            event = self.pick_event(events, r)
+            t = event.end
+            r.nodes_used.append(event.id)
+        r.duration = max(0, self.now - t) / NS_PER_S
+        r.time = t
+        r.because = (
+            f"the last occasion ended at {self._wall(t)}, {_fmt_duration(r.duration)} before now"
+        )
+
+    def appearance(self, r: _Result) -> None:
+        obj = self.one_object(r)
+        r.nodes_used.append(obj.id)
+        text_words = {t.lower() for t in self.a.question.replace("?", " ").split()}
+        caption = obj.caption.strip() or obj.object_class
+        if {"colour", "color"} & text_words:
+            colours = _words_in(obj, COLOURS)
+            r.text = " and ".join(colours) if colours else caption
+        elif "material" in text_words or "made" in text_words:
+            materials = _words_in(obj, MATERIALS)
+            r.text = " and ".join(materials) if materials else caption
+        elif "pattern" in text_words:
+            patterns = _words_in(obj, PATTERNS)
+            r.text = " and ".join(patterns) if patterns else caption
+        else:
+            r.text = caption
+        r.nodes = [obj.name]
+        r.because = f"the caption of {obj.name} (node {obj.id})"
+
+    def activity(self, r: _Result) -> None:
+        a = self.a
+        events = self.events()
+        if not events:
+            raise _UnanswerableError(self.why_no_events())
+        if a.rank is not None and a.rank_by == "count":
+            tally = Counter(_canonical(e.summary) for e in events)
+            top = tally.most_common()
+            pick = top[0][0] if a.rank == "most" else top[-1][0]
+            chosen = [e for e in events if _canonical(e.summary) == pick]
+            event = chosen[-1]
+            r.text = event.summary
+            r.nodes_used += [e.id for e in chosen]
+            r.because = f"{len(chosen)} events {_ids(chosen)} share this summary"
+            return
+        single = (
+            a.order is not None
+            or a.rank is not None
+            or a.time.point is not None
+            or (a.relation is not None and a.relation != "during")
+            or len(events) == 1
+        )
+        if single:
+            event = self.pick_event(events, r)
+            r.text = event.summary
+            r.time = event.start
+            r.interval = (event.start, event.end)
+            r.nodes_used.append(event.id)
+            r.edges_used += [e.id for e in self.graph.edges_of_event(event.id)]
+            r.because = f"event {_cite(event, self.tz)}"
+            return
+        shown = events[-5:]
+        r.text = "; ".join(f"{_clock(e.start, self.tz)} {e.summary.rstrip('.')}" for e in shown)
+        r.nodes_used += [e.id for e in shown]
+        r.time = shown[-1].start
+        r.interval = (shown[0].start, shown[-1].end)
+        r.because = f"events {_ids(shown)}"
+
+    def history(self, r: _Result) -> None:
+        obj = self.one_object(r)
+        graph = self.graph
+        window = self.window()
+        events = [
+            graph.events[ev]
+            for ev in graph.events_of(obj.id)
+            if ev in self.view.events
+            and graph.events[ev].start <= self.now
+            and (
+                window is None
+                or (
+                    (window[0] is None or graph.events[ev].end >= window[0])
+                    and (window[1] is None or graph.events[ev].start <= window[1])
+                )
+            )
+        ]
+        events.sort(key=lambda e: (e.start, e.id))
+        if self.a.order == "last":
+            events = events[-1:]
+        elif self.a.order == "first":
+            events = events[:1]
+        if not events:
+            raise _UnanswerableError(f"no event involving {obj.name} was observed")
+        shown = events[-5:]
+        parts = []
+        for e in shown:
+            role = next(
+                (
+                    edge.role
+                    for edge in graph.edges_of_event(e.id)
+                    if edge.node == obj.id and edge.role
+                ),
+                "",
+            )
+            room = graph.rooms[e.room].name if e.room is not None and e.room in graph.rooms else ""
+            parts.append(
+                f"{_clock(e.start, self.tz)}{' in the ' + room if room else ''}: {e.summary.rstrip('.')}"
+                + (f" ({role})" if role else "")
+            )
+            r.edges_used += [edge.id for edge in graph.edges_of_event(e.id) if edge.node == obj.id]
+        r.text = "; ".join(parts)
+        r.nodes_used += [obj.id, *(e.id for e in shown)]
+        r.because = f"events {_ids(shown)} involve {obj.name} (node {obj.id})"
+
+    def state(self, r: _Result) -> None:
+        obj = self.one_object(r)
+        t = self.moment()
+        state = _state_at(obj, t)
+        r.nodes_used.append(obj.id)
+        if state is None:
+            events = [
+                self.graph.events[ev]
+                for ev in self.graph.events_of(obj.id)
+                if self.graph.events[ev].start <= t
+            ]
+            if not events:
+                raise _UnanswerableError(f"no state of {obj.name} was observed")
+            last = max(events, key=lambda e: e.end)
+            role = next(
+                (
+                    edge.role
+                    for edge in self.graph.edges_of_event(last.id)
+                    if edge.node == obj.id and edge.role
+                ),
+                "",
+            )
+            if not role:
+                raise _UnanswerableError(f"no state of {obj.name} was observed")
+            r.text = role
+            r.nodes_used.append(last.id)
+            r.confidence = 0.6
+            r.because = f"its role in event {_cite(last, self.tz)}"
+            return
+        r.text = state
+        r.because = f"the state history of {obj.name} (node {obj.id}) at {self._wall(t)}"
+
+    # -- helpers --------------------------------------------------------------------------------
+
+    def _position(self, obj: ObjectNode, t: int) -> tuple[float, float, float] | None:
+        sample = obj.position_at(t)
+        if sample is None and obj.positions:
+            sample = obj.positions[0]
+        return sample.position if sample is not None else None
+
+    def _edges_to_targets(self, event: EventNode) -> list[int]:
+        objs = self.target_ids() | self.landmark_ids()
+        return [
+            e.id
+            for e in self.graph.edges_of_event(event.id)
+            if e.node in objs or e.kind == "location"
+        ]
+
+    def _room_names(self, rooms: Iterable[int]) -> str:
+        return " or ".join(self.graph.rooms[r].name for r in sorted(rooms))
+
+    def _wall(self, t: int) -> str:
+        return format_wall(t, self.tz)
+
+
+# -- rendering ---------------------------------------------------------------------------------
+
+
+def _render(r: _Result, modality: Modality, a: Analysis, graph: EventGroundingGraph) -> Answer:
+    tz = graph.timezone
+    value: Any = unknown_value(modality)
+    if modality is Modality.BINARY:
+        if r.boolean is None:
+            if r.nodes is not None:
+                value = bool(r.nodes)
+            elif r.text is not None and r.text.isdigit():
+                value = int(r.text) > 0
+            elif r.time is not None or r.text is not None:
+                value = True
+        else:
+            value = r.boolean
+    elif modality is Modality.TEXT:
+        if r.text is not None:
+            value = r.text
+        elif r.boolean is not None:
+            value = "yes" if r.boolean else "no"
+        elif r.nodes is not None:
+            value = ", ".join(r.nodes) or "none"
+        elif r.time is not None:
+            value = format_wall(r.time, tz)
+        elif r.duration is not None:
+            value = _fmt_duration(r.duration)
+        elif r.position is not None:
+            value = _fmt_position(r.position)
+    elif modality is Modality.NODE:
+        if r.nodes is not None:
+            value = list(r.nodes)
+        else:
+            value = [graph.objects[n].name for n in r.nodes_used if n in graph.objects]
+    elif modality is Modality.TIME_POINT:
+        if r.time is not None:
+            value = format_wall(r.time, tz)
+    elif modality is Modality.TIME_INTERVAL:
+        if r.interval is not None:
+            value = [format_wall(r.interval[0], tz), format_wall(r.interval[1], tz)]
+        elif r.time is not None:
+            value = [format_wall(r.time, tz), format_wall(r.time, tz)]
+    elif modality is Modality.DURATION:
+        if r.duration is not None:
+            value = float(r.duration)
+        elif r.interval is not None:
+            value = (r.interval[1] - r.interval[0]) / NS_PER_S
+    elif modality is Modality.POSITION and r.position is not None:
+        value = [float(v) for v in r.position]
+    if value is None or (modality is Modality.NODE and not value and r.nodes is None):
+        return Answer.unknown(
+            modality,
+            f"the question asks for {a.focus.value}, which has no {modality.value} form here",
+        )
+    evidence = tuple(dict.fromkeys([*r.nodes_used, *r.edges_used]))
+    explanation = _sentence(value, r, modality)
+    return Answer(
+        value, modality, round(max(0.05, min(1.0, r.confidence)), 3), evidence, explanation
+    )
+
+
+def _sentence(value: Any, r: _Result, modality: Modality) -> str:
+    shown = value if not isinstance(value, list) else ", ".join(str(v) for v in value) or "none"
+    if modality is Modality.BINARY:
+        shown = "yes" if value else "no"
+    elif modality is Modality.DURATION and isinstance(value, float):
+        shown = _fmt_duration(value)
+    cite = ""
+    nodes = list(r.nodes_used)
+    if nodes:
+        cite = f" [nodes {', '.join(str(n) for n in dict.fromkeys(nodes))}"
+        cite += (
+            f"; edges {', '.join(str(e) for e in dict.fromkeys(r.edges_used))}]"
+            if r.edges_used
+            else "]"
+        )
+    elif r.edges_used:
+        cite = f" [edges {', '.join(str(e) for e in dict.fromkeys(r.edges_used))}]"
+    return f"{str(shown)[:300]}: {r.because}{cite}."
+
+
+def _cite(event: EventNode, tz: str) -> str:
+    return (
+        f"{event.id} at {format_wall(event.start, tz)} ('{event.summary.strip().rstrip('.')[:80]}')"
+    )
+
+
+def _ids(events: Sequence[EventNode]) -> str:
+    ids = [str(e.id) for e in events]
+    return ", ".join(ids[:8]) + (f" and {len(ids) - 8} more" if len(ids) > 8 else "")
+
+
+def _clock(t: int, tz: str) -> str:
+    return format_wall(t, tz)[11:16]
+
+
+def _length(event: EventNode) -> int:
+    return event.end - event.start
+
+
+def _gap(event: EventNode, t: int) -> int:
+    if event.start <= t <= event.end:
+        return 0
+    return min(abs(event.start - t), abs(event.end - t))
+
+
+def _state_at(obj: ObjectNode, t: int) -> str | None:
+    found = [s for s in obj.states if s.t <= t]
+    return found[-1].state if found else None
+
+
+def _room_containing(
+    graph: EventGroundingGraph, position: tuple[float, float, float]
+) -> int | None:
+    for room in graph.rooms.values():
+        if room.bounds is not None:
+            lo, hi = room.bounds
+            if all(lo[i] <= position[i] <= hi[i] for i in range(2)):
+                return room.id
+    if not graph.rooms:
+        return None
+    return min(graph.rooms.values(), key=lambda rm: math.dist(rm.position[:2], position[:2])).id
+
+
+def _merge_overlaps(events: Sequence[EventNode]) -> list[EventNode]:
+    """Return the events with overlapping ones merged, so time is not counted twice."""
+    merged: list[EventNode] = []
+    for e in sorted(events, key=lambda ev: ev.start):
+        if merged and e.start <= merged[-1].end:
+            last = merged[-1]
+            if e.end > last.end:
+                merged[-1] = EventNode(last.id, last.start, e.end, last.summary)
+        else:
+            merged.append(e)
+    return merged
+
+
+def _words_in(obj: ObjectNode, vocabulary: dict[str, str]) -> list[str]:
+    text = f"{obj.caption} {obj.name.replace('_', ' ')} " + " ".join(
+        str(v) for v in obj.attributes.values() if isinstance(v, str)
+    )
+    seen: list[str] = []
+    for word in text.lower().replace(",", " ").replace(".", " ").split():
+        if word in vocabulary and word not in seen:
+            seen.append(word)
+    return seen
+
+
+def _canonical(summary: str) -> str:
+    return " ".join(summary.lower().split()).rstrip(".")
+
+
+def _fmt_duration(seconds: float) -> str:
+    seconds = round(seconds)
+    h, rest = divmod(seconds, 3600)
+    m, s = divmod(rest, 60)
+    parts = [f"{h} h"] if h else []
+    if m:
+        parts.append(f"{m} min")
+    if s or not parts:
+        parts.append(f"{s} s")
+    return " ".join(parts)
+
+
+def _fmt_position(p: Sequence[float]) -> str:
+    return "(" + ", ".join(f"{v:.2f}" for v in p) + ")"

@@ -1,0 +1,51 @@
+"""The state the offline planner and answerer share: one index per graph, one reading per question.
+
+The planner reads a question in stage 1 and stage 2 of §V-B, and the answerer reads it again over
+G_Q. Reading it three times would triple the cost and could, in principle, disagree; the engine
+reads it once per (graph, question, now) and hands the same ``Analysis`` to all three. The
+``GraphIndex`` is built on first use and rebuilt only when the graph has changed.
+"""
+
+from __future__ import annotations
+
+from collections import OrderedDict
+
+from eggraph.graph import EventGroundingGraph
+from eggraph.reason.offline.grounding import GraphIndex
+from eggraph.reason.offline.intent import Analysis, Analyzer
+
+
+class OfflineEngine:
+    """Caches a ``GraphIndex`` per graph and the last analyses of questions.
+
+    Args:
+        cache_size: how many analyses to keep (a planner and an answerer need one each time).
+    """
+
+    def __init__(self, cache_size: int = 64) -> None:
+        self._indexes: dict[int, GraphIndex] = {}
+        self._analyses: OrderedDict[tuple[int, str, int], Analysis] = OrderedDict()
+        self._cache_size = cache_size
+
+    def index(self, graph: EventGroundingGraph) -> GraphIndex:
+        """Return the (possibly cached) index of ``graph``, rebuilt if the graph changed."""
+        found = self._indexes.get(id(graph))
+        if found is None or found.graph is not graph or found.stale(graph):
+            found = GraphIndex(graph)
+            self._indexes[id(graph)] = found
+            self._analyses.clear()
+        return found
+
+    def analysis(self, graph: EventGroundingGraph, question: str, now: int) -> Analysis:
+        """Return the ``Analysis`` of ``question`` at ``now`` (ns) over ``graph`` (cached)."""
+        index = self.index(graph)
+        key = (id(graph), question, now)
+        found = self._analyses.get(key)
+        if found is not None:
+            self._analyses.move_to_end(key)
+            return found
+        result = Analyzer(index).analyze(question, now)
+        self._analyses[key] = result
+        if len(self._analyses) > self._cache_size:
+            self._analyses.popitem(last=False)
+        return result

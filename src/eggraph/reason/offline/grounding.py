@@ -1,0 +1,431 @@
+"""Grounding question words in the graph's own vocabulary: rooms L_Q, objects O_Q, events E_Q.
+
+The paper's planner (an LLM, §V-B) is shown the room list, then the names and captions of objects
+and the summaries of events in G^(1), and picks those relevant to the question. ``GraphIndex``
+does the same offline, once per graph: it collects each room's name, each object's class, name,
+caption and attributes (I^i, §III), and an inverted index from lemmas to the events whose summary
+s_T or role descriptions d^i_T (§IV-A) contain them. A question's words then find their nodes by
+lookup rather than by scanning: at 10^5 events a question costs a few posting-list unions, and
+they are intersected with the stage-1 view so that T_Q and L_Q narrow the search.
+
+Every match returns the ids of nodes that exist; nothing here can invent a node (the paper's
+"hallucinated nodes and edges" failure, §VI-D).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass, field
+from functools import lru_cache
+from math import log
+
+from lemminflect import getAllLemmas
+from rapidfuzz import fuzz, process
+
+from eggraph.graph import EventGroundingGraph
+from eggraph.reason.offline.lexicon import (
+    ACTIVITY_GROUPS,
+    COLOUR_FAMILY,
+    COLOURS,
+    MATERIAL_FAMILY,
+    MATERIALS,
+    OBJECT_GROUPS,
+    PATTERNS,
+    ROOM_GROUPS,
+    SCAFFOLD,
+    SIZES,
+    STOPWORDS,
+)
+from eggraph.reason.offline.text import lemmas_of, phrase_key
+
+EXACT = 1.0
+SYNONYM = 0.85
+FUZZY = 0.7
+WEAK = 0.5
+
+
+@lru_cache(maxsize=1 << 16)
+def text_lemmas(text: str) -> frozenset[str]:
+    """Return the content lemmas of a summary, role or caption (cached: texts repeat)."""
+    return frozenset(lemmas_of(text))
+
+
+def _group_index(groups: Iterable[frozenset[str]]) -> dict[tuple[str, ...], list[int]]:
+    """Map each member phrase (as a lemma tuple) of each group to the groups that hold it."""
+    index: dict[tuple[str, ...], list[int]] = {}
+    for gi, group in enumerate(groups):
+        for member in group:
+            key = phrase_key(member) or (member,)
+            index.setdefault(key, []).append(gi)
+    return index
+
+
+_ROOM_GROUP_OF = _group_index(ROOM_GROUPS)
+_OBJECT_GROUP_OF = _group_index(OBJECT_GROUPS)
+_ACTIVITY_GROUP_OF = _group_index(ACTIVITY_GROUPS)
+_ACTIVITY_MEMBERS: tuple[tuple[tuple[str, ...], ...], ...] = tuple(
+    tuple(phrase_key(m) or (m,) for m in group) for group in ACTIVITY_GROUPS
+)
+_ACTIVITY_PHRASES: dict[frozenset[str], list[int]] = {}
+for _key, _groups in _ACTIVITY_GROUP_OF.items():
+    if len(_key) > 1:
+        _ACTIVITY_PHRASES.setdefault(frozenset(_key), []).extend(_groups)
+
+
+def _synonym_keys(
+    key: tuple[str, ...],
+    group_of: dict[tuple[str, ...], list[int]],
+    groups: Sequence[frozenset[str]],
+) -> set[tuple[str, ...]]:
+    """Return the other members (lemma tuples) of every group ``key`` belongs to."""
+    found: set[tuple[str, ...]] = set()
+    for gi in group_of.get(key, ()):
+        for member in groups[gi]:
+            other = phrase_key(member) or (member,)
+            if other != key:
+                found.add(other)
+    return found
+
+
+@dataclass
+class ObjectEntry:
+    """What a question can say about one object: its key phrases and descriptor words."""
+
+    id: int
+    name: str
+    descriptors: frozenset[str]
+    colours: frozenset[str]
+    materials: frozenset[str]
+
+
+@dataclass(frozen=True)
+class Concept:
+    """One unit of meaning of an activity phrase: alternatives (lemma conjunctions) with weights.
+
+    A document (an event's summary and roles) matches the concept when it holds every lemma of
+    one alternative; the concept's weight for it is that alternative's weight.
+    """
+
+    text: str
+    alternatives: tuple[tuple[frozenset[str], float], ...]
+    required: bool = True
+
+
+@dataclass
+class EventMatch:
+    """Events matched by a list of concepts: event id → score in (0, 1]."""
+
+    scores: dict[int, float] = field(default_factory=dict)
+
+    @property
+    def ids(self) -> frozenset[int]:
+        """Return the matched event ids."""
+        return frozenset(self.scores)
+
+
+class GraphIndex:
+    """The graph's vocabulary, indexed once (cache it per graph; ``stale`` says when to rebuild).
+
+    Args:
+        graph: the graph to index; its rooms, objects, events and edges are read, never changed.
+    """
+
+    def __init__(self, graph: EventGroundingGraph) -> None:
+        self.graph = graph
+        self.signature = self._signature(graph)
+        self.room_keys: dict[tuple[str, ...], dict[int, float]] = {}
+        self.object_keys: dict[tuple[str, ...], dict[int, float]] = {}
+        self.weak_object_keys: dict[tuple[str, ...], dict[int, float]] = {}
+        self.objects: dict[int, ObjectEntry] = {}
+        self.descriptor_vocabulary: set[str] = set()
+        self.docs: list[frozenset[str]] = []
+        self.events_of_doc: list[list[int]] = []
+        self.doc_of_event: dict[int, int] = {}
+        self.postings: dict[str, set[int]] = {}
+        self._build_rooms()
+        self._build_objects()
+        self._build_events()
+        self.vocabulary: list[str] = sorted(self.postings)
+        self.max_key_len = max((len(k) for k in (*self.room_keys, *self.object_keys)), default=1)
+        durations = [e.end - e.start for e in graph.events.values()]
+        self.longest_event = max(durations, default=0)
+
+    @staticmethod
+    def _signature(graph: EventGroundingGraph) -> tuple[int, ...]:
+        return (
+            id(graph),
+            len(graph.rooms),
+            len(graph.objects),
+            len(graph.events),
+            len(graph.event_edges),
+            len(graph.spatial_edges),
+        )
+
+    def stale(self, graph: EventGroundingGraph) -> bool:
+        """Return whether ``graph`` is not the graph this index was built from, as it is now."""
+        return self._signature(graph) != self.signature
+
+    # -- building ---------------------------------------------------------------------------
+
+    def _build_rooms(self) -> None:
+        exact: dict[tuple[str, ...], dict[int, float]] = {}
+        for room in self.graph.rooms.values():
+            key = phrase_key(room.name)
+            stripped = tuple(w for w in key if not w.isdigit())
+            for k in {key, stripped}:
+                if k:
+                    exact.setdefault(k, {})[room.id] = EXACT
+        synonyms: dict[tuple[str, ...], dict[int, float]] = {}
+        for key, rooms in exact.items():
+            for other in _synonym_keys(key, _ROOM_GROUP_OF, ROOM_GROUPS):
+                if other not in exact:
+                    for rid in rooms:
+                        synonyms.setdefault(other, {})[rid] = SYNONYM
+        self.room_keys = {**synonyms, **exact}
+
+    def _build_objects(self) -> None:
+        exact: dict[tuple[str, ...], dict[int, float]] = {}
+        weak: dict[tuple[str, ...], dict[int, float]] = {}
+        for obj in self.graph.objects.values():
+            class_key = phrase_key(obj.object_class.replace("_", " "))
+            name_key = tuple(
+                w
+                for w in phrase_key(obj.name.replace("_", " "))
+                if not w.isdigit()
+                and w not in COLOURS
+                and w not in MATERIALS
+                and w not in PATTERNS
+                and w not in SIZES
+            )
+            keys = {class_key, class_key[-1:], name_key, name_key[-1:]}
+            if len(name_key) > 1:
+                keys.add(name_key[-2:])
+            for key in keys:
+                if key:
+                    exact.setdefault(key, {})[obj.id] = (
+                        EXACT if key in (class_key, name_key) else 0.95
+                    )
+            attribute_text = " ".join(str(v) for v in obj.attributes.values() if isinstance(v, str))
+            words = (
+                text_lemmas(obj.caption)
+                | text_lemmas(obj.name.replace("_", " "))
+                | text_lemmas(obj.object_class.replace("_", " "))
+                | text_lemmas(attribute_text)
+            )
+            colours = frozenset(COLOURS[w] for w in words if w in COLOURS)
+            materials = frozenset(MATERIALS[w] for w in words if w in MATERIALS)
+            patterns = frozenset(PATTERNS[w] for w in words if w in PATTERNS)
+            descriptors = frozenset(words) | colours | materials | patterns
+            self.objects[obj.id] = ObjectEntry(obj.id, obj.name, descriptors, colours, materials)
+            self.descriptor_vocabulary |= descriptors
+            for word in text_lemmas(obj.caption):
+                if word not in COLOURS and word not in MATERIALS and word not in SCAFFOLD:
+                    weak.setdefault((word,), {})[obj.id] = WEAK
+        synonyms: dict[tuple[str, ...], dict[int, float]] = {}
+        for key, objs in exact.items():
+            for other in _synonym_keys(key, _OBJECT_GROUP_OF, OBJECT_GROUPS):
+                if other not in exact:
+                    for oid, w in objs.items():
+                        slot = synonyms.setdefault(other, {})
+                        slot[oid] = max(slot.get(oid, 0.0), SYNONYM * w)
+        self.object_keys = {**synonyms, **exact}
+        self.weak_object_keys = {k: v for k, v in weak.items() if k not in self.object_keys}
+
+    def _build_events(self) -> None:
+        doc_ids: dict[tuple[str, ...], int] = {}
+        graph = self.graph
+        for event in graph.events.values():
+            roles = sorted(e.role for e in graph.edges_of_event(event.id) if e.role)
+            key = (event.summary, *roles)
+            doc = doc_ids.get(key)
+            if doc is None:
+                doc = len(self.docs)
+                doc_ids[key] = doc
+                lemmas = text_lemmas(event.summary).union(*(text_lemmas(r) for r in roles))
+                self.docs.append(lemmas)
+                self.events_of_doc.append([])
+                for lem in lemmas:
+                    self.postings.setdefault(lem, set()).add(doc)
+            self.events_of_doc[doc].append(event.id)
+            self.doc_of_event[event.id] = doc
+
+    # -- rooms and objects -------------------------------------------------------------------
+
+    def match_room(self, key: tuple[str, ...]) -> dict[int, float]:
+        """Return room id → weight for a lemma phrase (exact names beat synonyms)."""
+        return self.room_keys.get(key, {})
+
+    def match_object_key(self, key: tuple[str, ...], *, weak: bool = False) -> dict[int, float]:
+        """Return object id → weight for a lemma phrase naming a class or an object."""
+        found = self.object_keys.get(key)
+        if found:
+            return found
+        return self.weak_object_keys.get(key, {}) if weak else {}
+
+    def modifier_fit(self, oid: int, modifier: str) -> float:
+        """Return how well descriptor ``modifier`` fits object ``oid``: 1 yes, 0 no, -1 conflict.
+
+        Colours and materials are exclusive attributes: an object described as blue conflicts
+        with "red"; a neighbouring colour ("navy" for blue) fits by half.
+        """
+        entry = self.objects[oid]
+        if modifier in COLOURS:
+            colour = COLOURS[modifier]
+            if colour in entry.colours:
+                return 1.0
+            if entry.colours & COLOUR_FAMILY.get(colour, frozenset()):
+                return 0.5
+            return -1.0 if entry.colours else 0.0
+        if modifier in MATERIALS:
+            material = MATERIALS[modifier]
+            if material in entry.materials:
+                return 1.0
+            if entry.materials & MATERIAL_FAMILY.get(material, frozenset()):
+                return 0.5
+            return -1.0 if entry.materials else 0.0
+        canonical = PATTERNS.get(modifier, modifier)
+        return 1.0 if canonical in entry.descriptors or modifier in entry.descriptors else 0.0
+
+    def is_descriptor(self, word: str) -> bool:
+        """Return whether ``word`` can describe an object's appearance or identity."""
+        return (
+            word in COLOURS
+            or word in MATERIALS
+            or word in PATTERNS
+            or word in SIZES
+            or word in self.descriptor_vocabulary
+        )
+
+    # -- events ------------------------------------------------------------------------------
+
+    def concept(self, words: Sequence[str], text: str) -> Concept:
+        """Return the concept for a lemma phrase: itself, its paraphrases, fuzzy neighbours."""
+        key = tuple(words)
+        alternatives: dict[frozenset[str], float] = {frozenset(key): EXACT}
+        groups = list(_ACTIVITY_GROUP_OF.get(key, ()))
+        if len(key) > 1:
+            groups += _ACTIVITY_PHRASES.get(frozenset(key), [])
+        for gi in groups:
+            for member in _ACTIVITY_MEMBERS[gi]:
+                alternatives.setdefault(frozenset(member), SYNONYM)
+        if (
+            len(key) == 1
+            and key[0] not in self.postings
+            and not _known_elsewhere(key[0], alternatives, self.postings)
+        ):
+            for word, score, _ in process.extract(
+                key[0], self.vocabulary, scorer=fuzz.ratio, limit=3, score_cutoff=85
+            ):
+                if abs(len(word) - len(key[0])) <= 2:
+                    alternatives.setdefault(frozenset({word}), FUZZY * score / 100)
+        required = not (len(key) == 1 and _is_modifier_word(key[0]))
+        return Concept(text, tuple(alternatives.items()), required)
+
+    def phrase_concepts(self, lemmas: Sequence[str], texts: Sequence[str]) -> list[Concept]:
+        """Group adjacent lemmas into lexicon phrases ("make coffee"), then one concept each."""
+        concepts: list[Concept] = []
+        i = 0
+        while i < len(lemmas):
+            for size in (3, 2):
+                window = lemmas[i : i + size]
+                if len(window) == size and frozenset(window) in _ACTIVITY_PHRASES:
+                    concepts.append(self.concept(window, " ".join(texts[i : i + size])))
+                    i += size
+                    break
+            else:
+                concepts.append(self.concept([lemmas[i]], texts[i]))
+                i += 1
+        return concepts
+
+    def match_docs(self, concepts: Sequence[Concept]) -> dict[int, float]:
+        """Return doc id → mean concept weight, for docs matching every required concept."""
+        if not concepts:
+            return {}
+        per_concept: list[tuple[Concept, dict[int, float]]] = []
+        for concept in concepts:
+            weights: dict[int, float] = {}
+            for lemmas, weight in concept.alternatives:
+                docs = self._docs_with_all(lemmas)
+                for doc in docs:
+                    if weights.get(doc, 0.0) < weight:
+                        weights[doc] = weight
+            if not weights and not concept.required:
+                continue
+            per_concept.append((concept, weights))
+        if not per_concept:
+            return {}
+        per_concept.sort(key=lambda cw: len(cw[1]))
+        candidates = set(per_concept[0][1])
+        for _, weights in per_concept[1:]:
+            candidates &= weights.keys()
+        n = len(per_concept)
+        return {d: sum(w[d] for _, w in per_concept) / n for d in candidates}
+
+    def _docs_with_all(self, lemmas: frozenset[str]) -> set[int]:
+        sets = [self.postings.get(lem) for lem in lemmas]
+        if not sets or any(s is None for s in sets):
+            return set()
+        present = sorted((s for s in sets if s is not None), key=len)
+        out = set(present[0])
+        for s in present[1:]:
+            out &= s
+        return out
+
+    def match_events(
+        self, concepts: Sequence[Concept], within: Iterable[int] | None = None
+    ) -> EventMatch:
+        """Return the events (restricted to ``within`` when given) matching every concept."""
+        docs = self.match_docs(concepts)
+        scores: dict[int, float] = {}
+        if within is not None:
+            allowed = within if isinstance(within, (set, frozenset)) else set(within)
+            total = sum(len(self.events_of_doc[d]) for d in docs)
+            if total > len(allowed):
+                for ev in allowed:
+                    doc = self.doc_of_event.get(ev)
+                    if doc is not None and doc in docs:
+                        scores[ev] = docs[doc]
+                return EventMatch(scores)
+            for doc, score in docs.items():
+                for ev in self.events_of_doc[doc]:
+                    if ev in allowed:
+                        scores[ev] = score
+            return EventMatch(scores)
+        for doc, score in docs.items():
+            for ev in self.events_of_doc[doc]:
+                scores[ev] = score
+        return EventMatch(scores)
+
+    def text_matches(self, concepts: Sequence[Concept], text: str) -> float:
+        """Return the mean weight with which ``text`` (a role, a summary) matches ``concepts``."""
+        words = text_lemmas(text)
+        total = 0.0
+        counted = 0
+        for concept in concepts:
+            best = max((w for lem, w in concept.alternatives if lem <= words), default=0.0)
+            if best == 0.0:
+                if concept.required:
+                    return 0.0
+                continue
+            total += best
+            counted += 1
+        return total / counted if counted else 0.0
+
+    def idf(self, lemma: str) -> float:
+        """Return log(1 + docs / (1 + docs containing ``lemma``))."""
+        return log(1 + len(self.docs) / (1 + len(self.postings.get(lemma, ()))))
+
+
+def _known_elsewhere(
+    word: str, alternatives: dict[frozenset[str], float], postings: dict[str, set[int]]
+) -> bool:
+    return any(all(lem in postings for lem in alt) for alt in alternatives)
+
+
+@lru_cache(maxsize=4096)
+def _is_modifier_word(word: str) -> bool:
+    """Return whether a word reads only as an adjective or adverb ("quickly", "carefully")."""
+    if word.endswith("ly") or word in STOPWORDS:
+        return True
+    readings = getAllLemmas(word)
+    return bool(readings) and not ({"NOUN", "VERB", "PROPN"} & readings.keys())

@@ -1,0 +1,928 @@
+"""Reading a question: what it asks for (its focus and modality) and what it is about (I_Q words).
+
+The paper lets an LLM read the question twice — once to pick T_Q and L_Q, once to pick O_Q and E_Q
+(§V-B) — and a third time to answer it. The offline reasoner reads it once, into an ``Analysis``:
+
+- the **focus**: the kind of answer wanted (yes/no, a count, objects, a room, a place, a time, an
+  interval, a duration, an appearance, an activity, an object's history, a state), detected from
+  the question's wh-word, auxiliaries and cue words, after polite wrappers ("can you tell me")
+  are set aside; the focus gives the default **modality** (§VI-A's text, binary, node, time
+  point, plus ours) when the caller names none;
+- **selectors**: order (first/last), rank (most/least, by count or by time spent), negation;
+- **clauses**: the main clause and, for "before/after/while <something happened>", an anchor
+  clause; each holds room mentions, object mentions (a head class with colour, material, pattern
+  and other descriptors, grounded to object ids), and the remaining content words grouped into
+  activity ``Concept``s;
+- the **time expression** (``timeparse``).
+
+No template is matched: each step looks at a small part of the question (a wh-word, the words
+around a noun, the words after "before") and at the graph's own vocabulary (``GraphIndex``).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from enum import Enum
+from typing import TYPE_CHECKING
+
+from eggraph.errors import EggError
+from eggraph.reason.base import Modality
+from eggraph.reason.offline.grounding import Concept, GraphIndex
+from eggraph.reason.offline.lexicon import (
+    COLOURS,
+    LIGHT_VERBS,
+    MATERIALS,
+    NEGATIONS,
+    SCAFFOLD,
+    STATE_WORDS,
+)
+from eggraph.reason.offline.text import Token, normalize, tokenize
+from eggraph.reason.offline.timeparse import TimeExpr, parse_time
+
+if TYPE_CHECKING:
+    from eggraph.graph import EventGroundingGraph, ObjectNode
+
+
+class Focus(str, Enum):
+    """The kind of answer a question wants."""
+
+    YESNO = "yesno"
+    COUNT = "count"
+    OBJECT = "object"
+    ROOM = "room"  # the room an event happened in
+    LOCATION = "location"  # where an object is or was
+    TIME = "time"
+    INTERVAL = "interval"
+    DURATION = "duration"
+    SINCE = "since"  # how long ago
+    APPEARANCE = "appearance"
+    ACTIVITY = "activity"
+    HISTORY = "history"
+    STATE = "state"
+
+
+DEFAULT_MODALITY: dict[Focus, Modality] = {
+    Focus.YESNO: Modality.BINARY,
+    Focus.COUNT: Modality.TEXT,
+    Focus.OBJECT: Modality.NODE,
+    Focus.ROOM: Modality.TEXT,
+    Focus.LOCATION: Modality.TEXT,
+    Focus.TIME: Modality.TIME_POINT,
+    Focus.INTERVAL: Modality.TIME_INTERVAL,
+    Focus.DURATION: Modality.DURATION,
+    Focus.SINCE: Modality.DURATION,
+    Focus.APPEARANCE: Modality.TEXT,
+    Focus.ACTIVITY: Modality.TEXT,
+    Focus.HISTORY: Modality.TEXT,
+    Focus.STATE: Modality.TEXT,
+}
+
+_PREFIXES: tuple[tuple[str, ...], ...] = tuple(
+    tuple(p.split())
+    for p in (
+        "can you please tell me",
+        "could you please tell me",
+        "can you tell me",
+        "could you tell me",
+        "would you tell me",
+        "will you tell me",
+        "can you remind me",
+        "could you remind me",
+        "can you remember",
+        "could you remember",
+        "do you remember",
+        "do you recall",
+        "do you know",
+        "did you see",
+        "did you notice",
+        "can you check",
+        "could you check",
+        "please tell me",
+        "tell me",
+        "remind me",
+        "show me",
+        "let me know",
+        "i want to know",
+        "i would like to know",
+        "i wonder",
+        "i am wondering",
+        "i am curious",
+        "please",
+        "hey robot",
+        "robot",
+        "quick question",
+        "question",
+    )
+)
+_AUX = frozenset(
+    [
+        "is",
+        "are",
+        "was",
+        "were",
+        "am",
+        "do",
+        "does",
+        "did",
+        "has",
+        "have",
+        "had",
+        "can",
+        "could",
+        "will",
+        "would",
+        "should",
+        "shall",
+        "may",
+        "might",
+    ]
+)
+_WH = frozenset(["what", "which", "where", "when", "how", "who", "whom", "whose", "why"])
+_GENERIC_OBJECT = frozenset(
+    ["object", "thing", "item", "stuff", "something", "anything", "everything", "belonging"]
+)
+_GENERIC_EVENT = frozenset(
+    ["event", "activity", "action", "time", "occasion", "moment", "instance"]
+)
+_RELATIONS: dict[tuple[str, ...], tuple[str, bool]] = {
+    ("right", "after"): ("after", True),
+    ("just", "after"): ("after", True),
+    ("immediately", "after"): ("after", True),
+    ("directly", "after"): ("after", True),
+    ("soon", "after"): ("after", True),
+    ("shortly", "after"): ("after", True),
+    ("right", "before"): ("before", True),
+    ("just", "before"): ("before", True),
+    ("immediately", "before"): ("before", True),
+    ("directly", "before"): ("before", True),
+    ("shortly", "before"): ("before", True),
+    ("prior", "to"): ("before", False),
+    ("as", "soon", "as"): ("after", True),
+    ("after",): ("after", False),
+    ("before",): ("before", False),
+    ("since",): ("after", False),
+    ("until",): ("before", False),
+    ("till",): ("before", False),
+    ("following",): ("after", False),
+    ("afterwards",): ("after", False),
+    ("while",): ("during", False),
+    ("during",): ("during", False),
+    ("when",): ("during", False),
+    ("earlier", "than"): ("before", False),
+    ("later", "than"): ("after", False),
+}
+_ORDER_FIRST = frozenset(["first", "earliest", "initially", "originally", "firstly"])
+_ORDER_LAST = frozenset(
+    ["last", "latest", "lastly", "finally", "recent", "recently", "previous", "final"]
+)
+_TOTAL_WORDS = frozenset(["total", "altogether", "overall", "combined", "spend", "spent", "sum"])
+_POSITION_WORDS = frozenset(
+    ["position", "coordinate", "coordinates", "xyz", "exact", "exactly", "precise", "precisely"]
+)
+_SEEN_WORDS = frozenset(["see", "saw", "seen", "observe", "notice", "spot"])
+_FOCUS_NOUNS = frozenset(
+    [
+        "room",
+        "place",
+        "location",
+        "area",
+        "spot",
+        "position",
+        "coordinate",
+        "colour",
+        "color",
+        "appearance",
+        "look",
+        "describe",
+        "description",
+        "state",
+        "status",
+        "duration",
+        "period",
+        "interval",
+        "span",
+        "date",
+        "day",
+        "hour",
+        "minute",
+        "second",
+        "clock",
+        "long",
+        "ago",
+        "many",
+        "much",
+        "number",
+        "count",
+        "different",
+        "distinct",
+        "unique",
+        "separate",
+        "whole",
+        "entire",
+        "kind",
+        "type",
+        "sort",
+        "material",
+        "pattern",
+        "happen",
+        "occur",
+        "go",
+        "going",
+        "done",
+    ]
+)
+_PRONOUNS = frozenset(["it", "them", "they", "this", "that", "these", "those", "one", "ones"])
+_DETERMINERS = frozenset(
+    [
+        "the",
+        "a",
+        "an",
+        "my",
+        "your",
+        "our",
+        "his",
+        "her",
+        "their",
+        "this",
+        "that",
+        "these",
+        "those",
+        "its",
+    ]
+)
+_STATE_VERBS = frozenset(["be", "stay", "remain", "sit", "lie", "stand", "rest", "keep", "leave"])
+
+
+@dataclass
+class Mention:
+    """A reference to objects: "the red ceramic mug", "my bottle", "something".
+
+    ``candidates`` maps object id → how well it fits (1 best); empty for a generic mention
+    ("something"), whose ``head`` is None. ``rooms`` holds a room named as a modifier ("the
+    office table").
+    """
+
+    text: str
+    head: tuple[str, ...] | None
+    modifiers: tuple[str, ...]
+    candidates: dict[int, float]
+    first: int
+    last: int
+    rooms: frozenset[int] = frozenset()
+    conflicted: bool = False
+
+    @property
+    def generic(self) -> bool:
+        """Return whether the mention names no class ("something", "which objects")."""
+        return self.head is None
+
+
+@dataclass
+class Clause:
+    """What one clause says: rooms, object mentions, activity concepts, light verbs."""
+
+    rooms: dict[int, float] = field(default_factory=dict)
+    room_words: list[str] = field(default_factory=list)
+    mentions: list[Mention] = field(default_factory=list)
+    concepts: list[Concept] = field(default_factory=list)
+    light: bool = False
+    pronoun: bool = False
+
+    @property
+    def empty(self) -> bool:
+        """Return whether the clause says nothing the graph could ground."""
+        return not (self.rooms or self.mentions or self.concepts or self.light)
+
+
+@dataclass
+class Analysis:
+    """A question read once, for the planner and the answerer alike."""
+
+    question: str
+    focus: Focus
+    modality: Modality
+    time: TimeExpr
+    main: Clause
+    anchor: Clause | None = None
+    relation: str | None = None  # "before", "after", "during"
+    immediate: bool = False
+    order: str | None = None  # "first", "last"
+    rank: str | None = None  # "most", "least"
+    rank_by: str = "count"  # or "duration"
+    negated: bool = False
+    total: bool = False
+    seen: bool = False
+    count_of: str = "objects"  # or "events", "rooms"
+    target: Mention | None = None
+    state: str | None = None
+    copula: bool = False  # "where IS the mug", "is the mug in the kitchen"
+    notes: list[str] = field(default_factory=list)
+
+    @property
+    def landmarks(self) -> list[Mention]:
+        """Return the object mentions other than the target (constraints, not answers)."""
+        return [m for m in self.main.mentions if m is not self.target and not m.generic]
+
+
+def detect_modality(question: str) -> Modality:
+    """Return the modality a question asks for, from its words alone (no graph needed)."""
+    return _detect_focus(_strip_prefix(tokenize(normalize(question))), {})[1]
+
+
+class Analyzer:
+    """Reads questions against one graph's ``GraphIndex``."""
+
+    def __init__(self, index: GraphIndex) -> None:
+        self.index = index
+
+    def analyze(self, question: str, now: int) -> Analysis:
+        """Return the ``Analysis`` of ``question`` asked at ``now`` (ns)."""
+        norm = normalize(question)
+        tokens = tokenize(norm)
+        time = parse_time(norm, now, self.index.graph.timezone)
+        used = [any(a <= t.start < b for a, b in time.spans) for t in tokens]
+        body = _strip_prefix(tokens)
+        skip = len(tokens) - len(body)
+        for i in range(skip):
+            used[i] = True
+        focus_info: dict[str, object] = {}
+        focus, default_modality = _detect_focus(body, focus_info)
+        relation, immediate, anchor_range = _find_relation(tokens, used, skip, focus)
+        main_idx = [i for i in range(len(tokens)) if not used[i] and not _in(i, anchor_range)]
+        main = self._clause(tokens, main_idx, used)
+        anchor = None
+        if anchor_range is not None:
+            anchor_idx = [i for i in range(*anchor_range) if not used[i]]
+            anchor = self._clause(tokens, anchor_idx, used)
+            if anchor.empty and not anchor.pronoun:
+                anchor, relation = None, None
+        words = {t.lemma for i, t in enumerate(tokens) if i in main_idx} | {
+            t.text for i, t in enumerate(tokens) if i in main_idx
+        }
+        analysis = Analysis(
+            question, focus, default_modality, time, main, anchor, relation, immediate
+        )
+        analysis.copula = bool(focus_info.get("copula"))
+        analysis.count_of = str(focus_info.get("count_of", "objects"))
+        self._selectors(analysis, tokens, main_idx, words)
+        analysis.target = self._target(analysis, tokens, focus_info)
+        self._refine_focus(analysis, words)
+        anchor_clause = analysis.anchor
+        if (
+            anchor_clause is not None
+            and anchor_clause.pronoun
+            and analysis.target is not None
+            and not anchor_clause.mentions
+        ):
+            anchor_clause.mentions.append(analysis.target)
+        return analysis
+
+    # -- clauses -----------------------------------------------------------------------------
+
+    def _clause(self, tokens: list[Token], idx: list[int], used: list[bool]) -> Clause:
+        clause = Clause()
+        index = self.index
+        taken: set[int] = set()
+        positions = [i for i in idx if tokens[i].kind in ("word", "name")]
+        # rooms: longest phrase first; remember which tokens named which rooms
+        room_at: dict[int, frozenset[int]] = {}
+        for first, last, ids, words in self._scan_phrases(
+            tokens, positions, taken, index.match_room
+        ):
+            for r, w in ids.items():
+                clause.rooms[r] = max(w, clause.rooms.get(r, 0.0))
+            clause.room_words.append(" ".join(words))
+            for i in range(first, last + 1):
+                room_at[i] = frozenset(ids)
+        # objects
+        self._scan_objects(tokens, positions, taken, clause, room_at)
+        # residual words → concepts
+        residual_lemmas: list[str] = []
+        residual_texts: list[str] = []
+        for i in positions:
+            if i in taken:
+                continue
+            tok = tokens[i]
+            lem = tok.lemma
+            if tok.text in _PRONOUNS or lem in _PRONOUNS:
+                clause.pronoun = True
+                continue
+            if tok.kind == "name":
+                continue
+            if (
+                not tok.is_content
+                or lem in SCAFFOLD
+                or tok.text in SCAFFOLD
+                or lem in _FOCUS_NOUNS
+                or lem in NEGATIONS
+                or lem in _ORDER_FIRST
+                or lem in _ORDER_LAST
+                or lem in _TOTAL_WORDS
+                or lem in _POSITION_WORDS
+                or lem in _GENERIC_OBJECT
+                or lem in _WH
+            ):
+                continue
+            residual_lemmas.append(lem)
+            residual_texts.append(tok.text)
+        concepts = index.phrase_concepts(residual_lemmas, residual_texts)
+        kept: list[Concept] = []
+        for concept in concepts:
+            words = concept.text.split()
+            if len(words) == 1 and (concept.alternatives[0][0] <= LIGHT_VERBS):
+                clause.light = True
+                continue
+            if len(words) == 1 and concept.alternatives[0][0] <= STATE_WORDS:
+                kept.append(Concept(concept.text, concept.alternatives, required=False))
+                continue
+            kept.append(concept)
+        clause.concepts = kept
+        return clause
+
+    def _scan_phrases(
+        self,
+        tokens: list[Token],
+        positions: list[int],
+        taken: set[int],
+        lookup: Callable[[tuple[str, ...]], dict[int, float]],
+    ) -> list[tuple[int, int, dict[int, float], list[str]]]:
+        """Return (first, last, ids, words) of each longest phrase ``lookup`` knows, left to right."""
+        found_all: list[tuple[int, int, dict[int, float], list[str]]] = []
+        n = len(positions)
+        k = 0
+        longest = self.index.max_key_len
+        while k < n:
+            matched = False
+            for size in range(min(longest, n - k), 0, -1):
+                window = positions[k : k + size]
+                if window[-1] - window[0] != size - 1 or any(i in taken for i in window):
+                    continue
+                key = tuple(tokens[i].lemma for i in window if tokens[i].is_content)
+                if not key or len(key) != size:
+                    continue
+                found = lookup(key)
+                if found:
+                    found_all.append(
+                        (window[0], window[-1], found, [tokens[i].text for i in window])
+                    )
+                    taken.update(window)
+                    k += size
+                    matched = True
+                    break
+            if not matched:
+                k += 1
+        return found_all
+
+    def _scan_objects(
+        self,
+        tokens: list[Token],
+        positions: list[int],
+        taken: set[int],
+        clause: Clause,
+        room_at: dict[int, frozenset[int]],
+    ) -> None:
+        index = self.index
+        graph = index.graph
+        n = len(positions)
+        k = 0
+        pos_set = set(positions)
+        while k < n:
+            i = positions[k]
+            if i in taken:
+                k += 1
+                continue
+            tok = tokens[i]
+            named = _named(graph, tok.text) if tok.kind == "name" else []
+            if named:
+                obj = named[0]
+                clause.mentions.append(Mention(tok.text, (tok.text,), (), {obj.id: 1.0}, i, i))
+                taken.add(i)
+                k += 1
+                continue
+            best: tuple[int, dict[int, float]] | None = None
+            for size in range(min(index.max_key_len, n - k), 0, -1):
+                window = positions[k : k + size]
+                if window[-1] - window[0] != size - 1 or any(j in taken for j in window):
+                    continue
+                key = tuple(tokens[j].lemma for j in window)
+                found = index.match_object_key(key)
+                if not found and size == 1 and _after_determiner(tokens, i, index):
+                    found = index.match_object_key(key, weak=True)
+                if found:
+                    best = (size, found)
+                    break
+            if best is None:
+                k += 1
+                continue
+            size, found = best
+            window = positions[k : k + size]
+            first, last = window[0], window[-1]
+            modifiers: list[str] = []
+            rooms: set[int] = set()
+            j = first - 1
+            while j >= 0 and j in pos_set:
+                lem = tokens[j].lemma
+                if j in room_at:
+                    rooms |= room_at[j]
+                    j -= 1
+                    continue
+                if j in taken or not tokens[j].is_content or not index.is_descriptor(lem):
+                    break
+                modifiers.insert(0, lem)
+                taken.add(j)
+                first = j
+                j -= 1
+            j = last + 1
+            if j < len(tokens) and tokens[j].text in ("with", "of", "made"):
+                j += 1
+                while j < len(tokens) and tokens[j].text in ("of", "a", "an", "the", "some"):
+                    j += 1
+                while j < len(tokens) and j in pos_set and j not in taken and tokens[j].is_content:
+                    lem = tokens[j].lemma
+                    if not (lem in COLOURS or lem in MATERIALS or index.is_descriptor(lem)):
+                        break
+                    if (
+                        any(index.modifier_fit(o, lem) > 0 for o in found)
+                        or lem in COLOURS
+                        or lem in MATERIALS
+                    ):
+                        modifiers.append(lem)
+                        taken.add(j)
+                        last = j
+                        j += 1
+                    else:
+                        break
+            head = tuple(tokens[p].lemma for p in window)
+            candidates, conflicted = _fit(index, found, modifiers)
+            if rooms:
+                in_rooms = {
+                    o: w
+                    for o, w in candidates.items()
+                    if any(e.parent in rooms for e in graph.parent_edges(o))
+                    or any(graph.events[ev].room in rooms for ev in graph.events_of(o))
+                }
+                candidates = in_rooms or candidates
+            text = " ".join(t.text for t in tokens[first : last + 1])
+            clause.mentions.append(
+                Mention(
+                    text,
+                    head,
+                    tuple(modifiers),
+                    candidates,
+                    first,
+                    last,
+                    frozenset(rooms),
+                    conflicted,
+                )
+            )
+            taken.update(window)
+            k += size
+
+    # -- selectors and target ------------------------------------------------------------------
+
+    def _selectors(self, a: Analysis, tokens: list[Token], idx: list[int], words: set[str]) -> None:
+        texts = [tokens[i].text for i in idx]
+        for pos, word in enumerate(texts):
+            nxt = texts[pos + 1] if pos + 1 < len(texts) else ""
+            if word in ("most", "more") and nxt in ("recent", "recently", "lately"):
+                a.order = "last"
+            elif word in ("most", "more") or word in (
+                "often",
+                "frequently",
+                "commonly",
+                "mostly",
+                "usually",
+                "favorite",
+                "favourite",
+            ):
+                if a.rank is None:
+                    a.rank = "most"
+            elif word in ("least", "fewest", "rarely", "seldom", "less"):
+                a.rank = "least"
+            elif word in ("longest",):
+                a.rank, a.rank_by = "most", "duration"
+            elif word in ("shortest",):
+                a.rank, a.rank_by = "least", "duration"
+            elif word in _ORDER_FIRST and a.order is None:
+                a.order = "first"
+            elif word in _ORDER_LAST and a.order is None:
+                a.order = "last"
+            if word in NEGATIONS:
+                a.negated = True
+        if a.rank is not None and ({"time", "long"} & set(texts)) and a.focus is not Focus.TIME:
+            a.rank_by = "duration"
+        a.total = bool(_TOTAL_WORDS & words)
+        a.seen = bool(_SEEN_WORDS & words)
+        for i in idx:
+            if tokens[i].text in STATE_WORDS and tokens[i].text not in ("working",):
+                a.state = tokens[i].text
+
+    def _target(self, a: Analysis, tokens: list[Token], info: dict[str, object]) -> Mention | None:
+        mentions = a.main.mentions
+        wh_at = info.get("wh_at")
+        if a.focus in (Focus.OBJECT, Focus.COUNT) and isinstance(wh_at, int):
+            # the mention right after which/what/how many is the asked-for class
+            for m in mentions:
+                if 0 <= m.first - wh_at <= 3 and _only_fillers(tokens, wh_at + 1, m.first):
+                    return m
+            return Mention("object", None, (), {}, wh_at, wh_at)
+        if a.focus is Focus.OBJECT:
+            return Mention("object", None, (), {}, 0, 0)
+        return mentions[0] if mentions else None
+
+    def _refine_focus(self, a: Analysis, words: set[str]) -> None:
+        main = a.main
+        if a.focus is Focus.LOCATION and a.target is None:
+            a.focus = Focus.ROOM
+        if a.focus is Focus.ROOM and a.target is not None and a.copula and not main.concepts:
+            a.focus = Focus.LOCATION
+        if a.focus is Focus.HISTORY and a.target is None:
+            a.focus = Focus.ACTIVITY
+        if (
+            a.focus is Focus.COUNT
+            and a.count_of == "objects"
+            and (a.target is None or a.target.generic)
+            and not ({"object", "thing", "item"} & words)
+        ):
+            a.count_of = "events"
+        if a.focus in (Focus.LOCATION, Focus.ROOM) and (_POSITION_WORDS & words):
+            a.modality = Modality.POSITION
+        if (
+            a.focus is Focus.TIME
+            and a.relation == "during"
+            and a.anchor is not None
+            and not main.concepts
+        ):
+            pass
+        if a.focus is Focus.APPEARANCE and a.target is None and main.concepts:
+            a.focus = Focus.ACTIVITY
+
+
+def _in(i: int, span: tuple[int, int] | None) -> bool:
+    return span is not None and span[0] <= i < span[1]
+
+
+def _named(graph: EventGroundingGraph, text: str) -> list[ObjectNode]:
+    """Return the object whose name is ``text`` (as typed: ``red_mug_0``), if any."""
+    try:
+        return [graph.object_named(text)]
+    except EggError:
+        return [o for o in graph.objects.values() if o.name.lower() == text]
+
+
+def _after_determiner(tokens: list[Token], i: int, index: GraphIndex) -> bool:
+    j = i - 1
+    while j >= 0 and tokens[j].kind == "word" and index.is_descriptor(tokens[j].lemma):
+        j -= 1
+    return j >= 0 and tokens[j].text in _DETERMINERS
+
+
+def _only_fillers(tokens: list[Token], lo: int, hi: int) -> bool:
+    fillers = _DETERMINERS | {"of", "different", "distinct", "unique", "separate", "kind", "type"}
+    return (
+        all(
+            tokens[j].text in fillers
+            or tokens[j].text in COLOURS
+            or tokens[j].text in MATERIALS
+            or tokens[j].kind == "word"
+            for j in range(lo, hi)
+        )
+        and hi - lo <= 3
+    )
+
+
+def _fit(
+    index: GraphIndex, found: dict[int, float], modifiers: list[str]
+) -> tuple[dict[int, float], bool]:
+    """Return the objects that best fit the modifiers, and whether some modifier excluded all."""
+    if not found:
+        return {}, False
+    scored: dict[int, tuple[float, float]] = {}
+    for oid, weight in found.items():
+        fits = [index.modifier_fit(oid, m) for m in modifiers]
+        if any(f < 0 for f in fits):
+            continue
+        scored[oid] = (weight, sum(fits))
+    if not scored:
+        return {}, True
+    best_weight = max(w for w, _ in scored.values())
+    scored = {o: s for o, s in scored.items() if s[0] >= best_weight - 1e-9}
+    best_hits = max(h for _, h in scored.values())
+    hard = [m for m in modifiers if m in COLOURS or m in MATERIALS]
+    if hard and best_hits == 0:
+        return {}, True
+    chosen = {o: s[0] for o, s in scored.items() if s[1] >= best_hits - 1e-9}
+    return chosen, False
+
+
+def _strip_prefix(tokens: list[Token]) -> list[Token]:
+    """Drop polite wrappers ("can you tell me", "do you know") and a leading "whether"/"if"."""
+    words = [t.text for t in tokens]
+    changed = True
+    start = 0
+    while changed:
+        changed = False
+        for prefix in _PREFIXES:
+            if tuple(words[start : start + len(prefix)]) == prefix:
+                start += len(prefix)
+                changed = True
+                break
+        while start < len(words) and words[start] in (",", ":", "that"):
+            start += 1
+            changed = True
+    return tokens[start:]
+
+
+def _detect_focus(body: list[Token], info: dict[str, object]) -> tuple[Focus, Modality]:
+    """Return the focus and its default modality from the question's leading words."""
+    words = [t.text for t in body if t.kind != "punct"]
+    lemmas = [t.lemma for t in body if t.kind != "punct"]
+    focus = _focus_of(words, lemmas, info)
+    modality = DEFAULT_MODALITY[focus]
+    if focus in (Focus.LOCATION, Focus.ROOM) and _POSITION_WORDS & set(words):
+        modality = Modality.POSITION
+    return focus, modality
+
+
+def _focus_of(words: list[str], lemmas: list[str], info: dict[str, object]) -> Focus:
+    text = " " + " ".join(words) + " "
+    # position of the first wh-word that starts a clause
+    wh = next((i for i, w in enumerate(words) if w in _WH), None)
+    if " true or false" in text or text.startswith(" is it true") or text.startswith(" true "):
+        return Focus.YESNO
+    imperative = words[0] if words else ""
+    if imperative in ("list", "name", "identify", "enumerate"):
+        info["wh_at"] = 0
+        return Focus.OBJECT
+    if imperative in ("describe",):
+        return Focus.APPEARANCE
+    if imperative in ("count",):
+        info["wh_at"] = 0
+        return Focus.COUNT
+    if imperative in ("whether", "if"):
+        return Focus.YESNO
+    if words and words[0] in _AUX and (wh is None or (wh > 0 and not _embedded_wh(words, wh))):
+        # "did I make coffee ...?" unless the aux wraps an embedded wh-question
+        return Focus.YESNO
+    if wh is None:
+        if any(w in ("whether",) for w in words):
+            return Focus.YESNO
+        if "describe" in words or "appearance" in words:
+            return Focus.APPEARANCE
+        return Focus.ACTIVITY
+    w0 = words[wh]
+    rest = words[wh + 1 :]
+    rest_text = " " + " ".join(rest) + " "
+    nxt = rest[0] if rest else ""
+    info["wh_at"] = wh
+    info["copula"] = nxt in ("is", "are", "was", "were", "am")
+    if w0 == "how":
+        if rest_text.startswith(" many ") or (
+            rest_text.startswith(" much ") and " time " not in rest_text
+        ):
+            info["wh_at"] = wh + 1
+            after = rest[1] if len(rest) > 1 else ""
+            if (
+                after in ("times", "time", "occasions", "events", "activities", "separate")
+                or " times " in rest_text
+            ):
+                info["count_of"] = "events"
+            elif after in ("rooms", "room", "locations", "places"):
+                info["count_of"] = "rooms"
+            return Focus.COUNT
+        if (
+            rest_text.startswith(" long ago ")
+            or rest_text.startswith(" long has it been ")
+            or rest_text.startswith(" much time has passed ")
+            or rest_text.startswith(" long since ")
+        ):
+            return Focus.SINCE
+        if (
+            rest_text.startswith(" long ")
+            or rest_text.startswith(" much time ")
+            or rest_text.startswith(" many minutes ")
+            or rest_text.startswith(" many hours ")
+            or rest_text.startswith(" many seconds ")
+        ):
+            return Focus.DURATION
+        if rest_text.startswith(" often ") or rest_text.startswith(" frequently "):
+            info["count_of"] = "events"
+            return Focus.COUNT
+        if " look " in rest_text:
+            return Focus.APPEARANCE
+        return Focus.ACTIVITY
+    if w0 == "when":
+        if " ago " in text:
+            return Focus.SINCE
+        return Focus.TIME
+    if w0 == "where":
+        return Focus.LOCATION
+    if w0 in ("who", "whom", "whose", "why"):
+        return Focus.ACTIVITY
+    # what / which
+    head = nxt
+    if head in ("time", "hour", "date", "day", "moment") or rest_text.startswith(" exact time "):
+        if " period " in rest_text or " interval " in rest_text:
+            return Focus.INTERVAL
+        return Focus.TIME
+    if head in ("period", "interval", "timespan", "span", "window", "times"):
+        return Focus.INTERVAL if head != "times" else Focus.TIME
+    if head in ("duration",) or " duration " in rest_text:
+        return Focus.DURATION
+    if head in ("room", "rooms", "location", "place", "area", "part") or rest_text.startswith(
+        " kind of room "
+    ):
+        return Focus.ROOM
+    if head in ("position", "coordinates", "coordinate") or " coordinates " in rest_text:
+        info["copula"] = True
+        return Focus.LOCATION
+    if (
+        head in ("colour", "color", "material", "pattern", "shape", "size")
+        or " look like " in rest_text
+        or " appearance " in rest_text
+        or " looks like " in rest_text
+    ):
+        return Focus.APPEARANCE
+    if head in ("state", "status", "condition", "mode"):
+        return Focus.STATE
+    if (
+        rest_text.startswith(" happened to ")
+        or rest_text.startswith(" was done with ")
+        or rest_text.startswith(" happened with ")
+        or (" do with " in rest_text)
+        or (" did with " in rest_text)
+    ):
+        return Focus.HISTORY
+    if head in ("activity", "activities", "event", "events", "action", "actions", "task", "tasks"):
+        return Focus.ACTIVITY
+    if w0 == "what" and _does_something(words[wh + 1 :], lemmas[wh + 1 :]):
+        # "what did I do ...", "what was the person doing", not "what did I drink from"
+        return Focus.ACTIVITY
+    if (
+        rest_text.startswith(" happened ")
+        or rest_text.startswith(" was happening ")
+        or rest_text.startswith(" went on ")
+        or rest_text.startswith(" was going on ")
+        or " happen " in rest_text
+    ):
+        return Focus.ACTIVITY
+    if head in ("is", "was", "are", "were") and len(rest) > 1 and rest[1] in ("the", "my"):
+        # "what is the first thing ..." / "what was the last activity ..."
+        tail = set(rest[2:6])
+        if tail & {"activity", "event", "action", "task"}:
+            return Focus.ACTIVITY
+        if tail & {"time", "moment"}:
+            return Focus.TIME
+        if tail & {"duration"}:
+            return Focus.DURATION
+    return Focus.OBJECT
+
+
+def _does_something(words: list[str], lemmas: list[str]) -> bool:
+    """Return whether "do" is the main verb after the wh-word ("what did I do", "doing")."""
+    if any(w in ("doing", "done") for w in words):
+        return True
+    forms = [i for i, lem in enumerate(lemmas) if lem == "do"]
+    if not forms:
+        return False
+    return not (forms[0] == 0 and len(forms) == 1)
+
+
+def _embedded_wh(words: list[str], wh: int) -> bool:
+    """Return whether an aux-initial question is a wrapper around a wh-question."""
+    lead = words[:wh]
+    return len(lead) <= 4 and any(
+        w in ("know", "remember", "recall", "tell", "say", "see", "notice") for w in lead
+    )
+
+
+def _find_relation(
+    tokens: list[Token], used: list[bool], skip: int, focus: Focus
+) -> tuple[str | None, bool, tuple[int, int] | None]:
+    """Return (relation, immediate, anchor token range) for "before/after/while <event>"."""
+    n = len(tokens)
+    first_wh = next((i for i in range(skip, n) if tokens[i].text in _WH), None)
+    for i in range(skip, n):
+        if used[i]:
+            continue
+        for key, (relation, immediate) in sorted(_RELATIONS.items(), key=lambda kv: -len(kv[0])):
+            size = len(key)
+            if tuple(t.text for t in tokens[i : i + size]) != key:
+                continue
+            if any(used[j] for j in range(i, i + size)):
+                continue
+            if key == ("when",) and (first_wh is None or i == first_wh):
+                continue
+            start = i + size
+            end = start
+            while end < n and tokens[end].text not in (",", "?", ";", ".", "!"):
+                if end > start and tokens[end].text in _WH and focus is not Focus.YESNO:
+                    break
+                end += 1
+            if end == start or all(used[j] for j in range(start, end)):
+                continue
+            for j in range(i, i + size):
+                used[j] = True
+            return relation, immediate, (start, end)
+    return None, False, None

@@ -1,0 +1,187 @@
+"""Graph operations shared by the offline planner and answerer: which events and objects qualify.
+
+A question's clause constrains events in up to five ways — a time window, rooms, activity
+concepts, the objects it names (the target and landmarks such as "on the table"), and a relation
+to an anchor event — and each is one set operation over indexes of the graph (§IV-A): a window
+is a bisection, a room an edge lookup, a concept a posting-list union, an object its event edges.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+
+from eggraph.graph import EventGroundingGraph, View
+from eggraph.reason.offline.grounding import GraphIndex
+from eggraph.reason.offline.intent import Analysis, Clause, Focus, Mention
+
+
+def room_is_predicate(a: Analysis) -> bool:
+    """Return whether the question's room is what it asks about, not a filter on events.
+
+    "Is the mug in the kitchen?", "which objects are in the office?", "how long was the bottle
+    in the kitchen?" ask about containment (spatial edges); no activity restricts them.
+    """
+    main = a.main
+    if not main.rooms or main.concepts or main.light or a.anchor is not None:
+        return False
+    if a.target is not None and not a.target.generic:
+        return a.focus in (
+            Focus.YESNO,
+            Focus.LOCATION,
+            Focus.DURATION,
+            Focus.COUNT,
+            Focus.OBJECT,
+            Focus.TIME,
+            Focus.INTERVAL,
+            Focus.SINCE,
+        )
+    return a.focus in (Focus.OBJECT, Focus.COUNT) and a.count_of == "objects"
+
+
+def constraint_rooms(a: Analysis) -> set[int]:
+    """Return L_Q: the rooms that restrict events (best-weighted names only)."""
+    if room_is_predicate(a) or not a.main.rooms:
+        return set()
+    return best_rooms(a.main.rooms)
+
+
+def best_rooms(rooms: dict[int, float]) -> set[int]:
+    """Return the rooms with the best match weight (an exact name beats a synonym)."""
+    if not rooms:
+        return set()
+    top = max(rooms.values())
+    return {r for r, w in rooms.items() if w >= top - 1e-9}
+
+
+def best_candidates(mention: Mention) -> set[int]:
+    """Return the mention's best-fitting object ids."""
+    if not mention.candidates:
+        return set()
+    top = max(mention.candidates.values())
+    return {o for o, w in mention.candidates.items() if w >= top - 1e-9}
+
+
+def involves(graph: EventGroundingGraph, event: int, objects: set[int]) -> bool:
+    """Return whether an event has a role edge to one of ``objects``."""
+    return any(e.node in objects for e in graph.edges_of_event(event) if e.kind == "role")
+
+
+def mentions_word(index: GraphIndex, event: int, mention: Mention) -> bool:
+    """Return whether the event's summary or roles name the mention's class (no edge needed)."""
+    doc = index.doc_of_event.get(event)
+    if doc is None or mention.head is None:
+        return False
+    return mention.head[-1] in index.docs[doc]
+
+
+def clause_events(
+    clause: Clause,
+    view: View,
+    index: GraphIndex,
+    *,
+    rooms: bool = True,
+    window: tuple[int | None, int | None] | None = None,
+    target: Mention | None = None,
+) -> dict[int, float]:
+    """Return event id → match score for the events of ``view`` that satisfy ``clause``.
+
+    The target must take part in the event (an event edge); a landmark ("on the table") must
+    take part or be named by the summary or a role. An empty clause matches every event.
+    """
+    graph = index.graph
+    pool: Iterable[int] = view.events
+    if window is not None and (window[0] is not None or window[1] is not None):
+        lo, hi = window
+        pool = [
+            e
+            for e in pool
+            if (lo is None or graph.events[e].end >= lo)
+            and (hi is None or graph.events[e].start <= hi)
+        ]
+    if rooms and clause.rooms:
+        chosen = best_rooms(clause.rooms)
+        pool = [e for e in pool if graph.events[e].room in chosen]
+    pool_set = set(pool)
+    if clause.concepts:
+        scores = index.match_events(clause.concepts, within=pool_set).scores
+    else:
+        scores = dict.fromkeys(pool_set, 1.0)
+    mentions = list(clause.mentions)
+    for mention in mentions:
+        if mention.generic:
+            continue
+        objects = best_candidates(mention)
+        if not objects:
+            return {}
+        is_target = target is not None and mention is target
+        scores = {
+            e: s
+            for e, s in scores.items()
+            if involves(graph, e, objects) or (not is_target and mentions_word(index, e, mention))
+        }
+    return scores
+
+
+def anchor_events(a: Analysis, view: View, index: GraphIndex) -> set[int]:
+    """Return the events of ``view`` that the anchor clause ("after I made coffee") names."""
+    if a.anchor is None:
+        return set()
+    found = clause_events(a.anchor, view, index)
+    return set(found) if (a.anchor.concepts or a.anchor.mentions or a.anchor.rooms) else set()
+
+
+_PLACEMENT = frozenset(
+    [
+        "put",
+        "place",
+        "leave",
+        "set",
+        "drop",
+        "lay",
+        "take",
+        "pick",
+        "grab",
+        "move",
+        "carry",
+        "bring",
+        "remove",
+        "fetch",
+        "throw",
+        "store",
+        "hide",
+        "drink",
+        "eat",
+        "read",
+        "open",
+        "close",
+        "fill",
+        "empty",
+        "wash",
+        "clean",
+    ]
+)
+"""Activities that single out one object of the event: the thing put down, taken, drunk from."""
+
+
+def role_objects(
+    index: GraphIndex, events: Iterable[int], clause: Clause, exclude: set[int]
+) -> dict[int, list[int]]:
+    """Return object id → events, for objects in ``events`` whose role fits the clause's activity.
+
+    Only for activities that single out an object (putting, taking, drinking from, §III's role
+    d^i_T): "what did I leave on the table?" wants the thing left, not the table or the other
+    objects of the event. When no role description fits, or the activity involves every object
+    alike ("make coffee" uses the mug and the machine), every involved object counts.
+    """
+    graph = index.graph
+    singles_out = any(concept.alternatives[0][0] & _PLACEMENT for concept in clause.concepts)
+    fitting: dict[int, list[int]] = {}
+    anyrole: dict[int, list[int]] = {}
+    for ev in events:
+        for edge in graph.edges_of_event(ev):
+            if edge.kind != "role" or edge.node in exclude or edge.node not in graph.objects:
+                continue
+            anyrole.setdefault(edge.node, []).append(ev)
+            if singles_out and edge.role and index.text_matches(clause.concepts, edge.role) > 0:
+                fitting.setdefault(edge.node, []).append(ev)
+    return fitting or anyrole
