@@ -101,11 +101,13 @@ class SynthDataset:
     ) -> tuple[str, Path]:
         """Write one event (first and last frames drawn, every frame in the odometry).
 
+        Paths in the YAML are relative to the dataset root and frames live in the event's own
+        folder, as the simulator writes them.
+
         Returns the event's dataset key and YAML path.
         """
         last = first if last is None else last
         self.clock += int(gap_s * 1e9)
-        folder = self.root / f"batch_{batch}"
         start = self._next_frame.get(batch, 0)
         self._next_frame[batch] = start + frames
         odom = self._odometry.setdefault(batch, {})
@@ -118,16 +120,17 @@ class SynthDataset:
             }
         self.clock += frames * FRAME_NS
         end = start + frames - 1
-        self._draw(folder / "frames", start, first)
-        self._draw(folder / "frames", end, last)
         index = self._events.get(batch, 0)
         self._events[batch] = index + 1
-        key = f"batch_{batch}/event_{index:03d}.yaml"
+        image_path = f"batch_{batch}/event_{index:03d}"
+        self._draw(self.root / image_path, start, first)
+        self._draw(self.root / image_path, end, last)
+        key = f"{image_path}.yaml"
         by_label = {s.label: s for s in last}
         spec: dict[str, Any] = {
-            "clip_path": f"batch_{batch}/clips/event_{index:03d}.mp4",
-            "image_path": "frames",
-            "image_odometry_file": "image_odometry.json",
+            "clip_path": f"{image_path}/color",
+            "image_path": image_path,
+            "image_odometry_file": f"batch_{batch}/image_odometry.json",
             "from_frame": start,
             "to_frame": end,
             "location": location,

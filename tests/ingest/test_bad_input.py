@@ -43,8 +43,8 @@ def edit(path: Path, change: dict[str, object]) -> None:
     path.write_text(yaml.safe_dump(spec))
 
 
-def frames(root: Path) -> Path:
-    return root / "batch_1" / "frames"
+def frames(root: Path, event: int = 1) -> Path:
+    return root / "batch_1" / f"event_{event:03d}"
 
 
 def test_a_missing_depth_frame_loses_that_position_and_names_the_file(tmp_path: Path) -> None:
@@ -192,8 +192,8 @@ def test_a_bad_odometry_file_skips_its_events(tmp_path: Path) -> None:
 
 def test_a_missing_colour_frame_keeps_the_geometry(tmp_path: Path) -> None:
     two_events(tmp_path)
-    (frames(tmp_path) / "color" / "color_frame_0000.png").unlink()
-    (frames(tmp_path) / "color" / "color_frame_0004.png").unlink()
+    (frames(tmp_path, 0) / "color" / "color_frame_0000.png").unlink()
+    (frames(tmp_path, 0) / "color" / "color_frame_0004.png").unlink()
     report = build(tmp_path)
     assert report.events_added == 2
     assert any(
@@ -207,7 +207,7 @@ def test_the_summary_lists_skipped_events_and_warning_kinds(tmp_path: Path) -> N
 
     _, _, bad = two_events(tmp_path)
     edit(bad, {"location": None})
-    (frames(tmp_path) / "color" / "color_frame_0000.png").unlink()
+    (frames(tmp_path, 0) / "color" / "color_frame_0000.png").unlink()
     console = Console(width=200, record=True)
     console.print(build(tmp_path).summary())
     text = console.export_text()

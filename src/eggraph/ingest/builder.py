@@ -39,6 +39,7 @@ from eggraph.errors import DatasetError, EggError
 from eggraph.graph import EventGroundingGraph, ObjectNode, RoomNode, Vec3
 from eggraph.ingest.layout import CAMERA_FILE, FrameOdometry, discover, parse_odometry
 from eggraph.ingest.observe import EventObservation, Sighting, observe_event
+from eggraph.ingest.records import RECORDS_FILE, read_records
 from eggraph.ingest.report import BuildReport, SightingRecord, Skipped
 from eggraph.perception.appearance import Appearance
 from eggraph.perception.camera import CameraIntrinsics, load_camera
@@ -69,10 +70,11 @@ def build_graph(
     progress: bool = True,
     workers: int | None = None,
 ) -> BuildReport:
-    """Build an EGG from the EGG-layout dataset at ``dataset`` (or extend ``graph`` with it).
+    """Build an EGG from the dataset at ``dataset`` (or extend ``graph`` with it).
 
     Args:
-        dataset: the dataset folder (``batch_<n>/`` folders with event YAMLs and odometry).
+        dataset: the dataset folder: EGG layout (``batch_<n>/`` folders with event YAMLs,
+            odometry and frames) or, without batches, observation records (``observations.jsonl``).
         camera: intrinsics, or a camera YAML; default ``<dataset>/camera.yaml``.
         timezone: the scene's IANA timezone; default ``scene.yaml``'s, else the graph's, else UTC.
         reid: ``"name"`` (names are identities) or ``"appearance"``, or a ``ReIdentifier``.
@@ -91,9 +93,13 @@ def build_graph(
     began = time.perf_counter()
     root = Path(dataset)
     layout = discover(root)
-    if not layout.batches:
-        raise DatasetError("no batch_<n>/ folders with event YAMLs in the dataset", file=root)
-    intrinsics = _camera(camera, root)
+    records = root / RECORDS_FILE
+    if not layout.batches and not records.is_file():
+        raise DatasetError(
+            f"no batch_<n>/ folders with event YAMLs and no {RECORDS_FILE} in the dataset",
+            file=root,
+        )
+    intrinsics = _camera(camera, root) if layout.batches else None
     scene_zone = layout.timezone()
     if graph is None:
         graph = EventGroundingGraph(timezone or scene_zone or "UTC")
@@ -108,8 +114,30 @@ def build_graph(
     report = BuildReport(graph, root, reid_name)
     ingested: dict[str, str] = graph.attributes.setdefault(INGESTED, {}).setdefault("events", {})
 
+    if intrinsics is not None:
+        pending = _pending(layout.batches, ingested, report)
+        observations = _observe_all(pending, root, intrinsics, report, progress, workers)
+    else:
+        observations, bad, report.events_already = read_records(records, ingested)
+        report.skipped.extend(Skipped(item, reason) for item, reason in bad)
+    observations.sort(key=lambda o: (o.start, o.key))
+    assembler = _Assembler(graph, identifier, captioners, layout.captions(), report)
+    for observation in observations:
+        assembler.add(observation)
+        ingested[observation.digest] = observation.key
+    assembler.finish()
+    report.seconds = time.perf_counter() - began
+    return report
+
+
+def _pending(
+    batches: tuple[tuple[str, tuple[Path, ...]], ...],
+    ingested: Mapping[str, str],
+    report: BuildReport,
+) -> list[Path]:
+    """Return the event YAMLs whose content is not yet in the graph (counting the others)."""
     pending: list[Path] = []
-    for _, files in layout.batches:
+    for _, files in batches:
         for path in files:
             try:
                 digest = hashlib.sha256(path.read_bytes()).hexdigest()[:16]
@@ -120,16 +148,7 @@ def build_graph(
                 report.events_already += 1
             else:
                 pending.append(path)
-
-    observations = _observe_all(pending, root, intrinsics, report, progress, workers)
-    observations.sort(key=lambda o: (o.start, o.key))
-    assembler = _Assembler(graph, identifier, captioners, layout.captions(), report)
-    for observation in observations:
-        assembler.add(observation)
-        ingested[observation.digest] = observation.key
-    assembler.finish()
-    report.seconds = time.perf_counter() - began
-    return report
+    return pending
 
 
 def _camera(camera: str | Path | CameraIntrinsics | None, root: Path) -> CameraIntrinsics:
@@ -280,8 +299,10 @@ class _Assembler:
         if self.identifier.keeps_names:
             name = sighting.label
         else:
-            colour = sighting.appearance.colour_name() if sighting.appearance else "unknown"
-            name = _unique(self.graph, f"{colour}_{_slug(sighting.object_class)}")
+            stem = _slug(sighting.object_class)
+            if sighting.appearance is not None:
+                stem = f"{sighting.appearance.colour_name()}_{stem}"
+            name = _unique(self.graph, stem)
         obj = self.graph.add_object(name, sighting.object_class)
         self.tracks[obj.id] = Track(obj.id, obj.object_class, None, None, None)
         self.new_objects[obj.id] = _ObjectViews(sighting.label, room)

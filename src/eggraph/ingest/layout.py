@@ -97,7 +97,7 @@ class FrameOdometry:
         return ObservationPose(self.timestamp, self.camera, self.base)
 
 
-def _where(error: ValidationError) -> tuple[str, str]:
+def first_problem(error: ValidationError) -> tuple[str, str]:
     """Return (dotted key path, message) of a pydantic error's first problem."""
     first = error.errors()[0]
     key = ".".join(str(part) for part in first["loc"]) or "(top level)"
@@ -150,7 +150,7 @@ def parse_event_file(path: Path) -> tuple[EventFile, str]:
     try:
         event = EventFile.model_validate(data)
     except ValidationError as err:
-        key, message = _where(err)
+        key, message = first_problem(err)
         raise DatasetError(message, file=path, field=key) from None
     if event.to_frame < event.from_frame:
         raise DatasetError(
@@ -179,7 +179,7 @@ def parse_odometry(path: Path) -> dict[int, FrameOdometry]:
         try:
             odom = _Odom.model_validate(value)
         except ValidationError as err:
-            where, message = _where(err)
+            where, message = first_problem(err)
             raise DatasetError(message, file=path, field=f"{key}.{where}") from None
         (cx, cy, cz), cq = odom.camera_odom
         base = None
@@ -203,13 +203,14 @@ def depth_frame(image_dir: Path, frame: int) -> Path:
 def resolve(reference: str, event_path: Path) -> Path:
     """Return the file ``reference`` names, seen from the event YAML at ``event_path``.
 
-    Absolute paths are taken as they are; relative ones are tried beside the YAML, then in the
-    dataset root (the batch folder's parent); the first that exists wins, else the first.
+    Absolute paths are taken as they are; relative ones are tried in the dataset root (the batch
+    folder's parent, as the simulator writes them), then beside the YAML; the first that exists
+    wins, else the root-relative one (for the error message).
     """
     path = Path(reference)
     if path.is_absolute():
         return path
-    candidates = [event_path.parent / path, event_path.parent.parent / path]
+    candidates = [event_path.parent.parent / path, event_path.parent / path]
     return next((c for c in candidates if c.exists()), candidates[0])
 
 

@@ -1,0 +1,136 @@
+"""Observation records: events already measured upstream, one JSON object per line.
+
+The simulator's ``--no-render`` mode writes ``observations.jsonl`` instead of frames: per
+observed event its interval (ns), room, description, the robot's poses, and per involved object
+its class, role description, and position (m) and time (ns) at the first and last frame. It is
+the same information the builder measures from an EGG-layout dataset (§V-A) — so records become
+``EventObservation``s and the rest of the build is shared. Records carry no pixels, so under
+``--reid appearance`` only class and 3D proximity can match them.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from pathlib import Path
+
+from pydantic import BaseModel, ConfigDict, Field, ValidationError
+
+from eggraph.errors import DatasetError
+from eggraph.graph import ObservationPose, Pose
+from eggraph.ingest.layout import first_problem
+from eggraph.ingest.observe import EventObservation, Sighting
+
+RECORDS_FILE = "observations.jsonl"
+
+_Odom = tuple[tuple[float, float, float], tuple[float, float, float, float]]
+
+
+class _Pose(BaseModel):
+    model_config = ConfigDict(extra="ignore")
+
+    timestamp: int
+    base_odom: _Odom | None = None
+    camera_odom: _Odom
+
+
+class _Object(BaseModel):
+    model_config = ConfigDict(extra="ignore")
+
+    object_class: str
+    description: str = ""
+    first_position: tuple[float, float, float] | None
+    last_position: tuple[float, float, float] | None
+    first_timestamp: int
+    last_timestamp: int
+
+
+class _Record(BaseModel):
+    model_config = ConfigDict(extra="ignore")
+
+    batch: str
+    event: str
+    start: int
+    end: int
+    location: str = Field(min_length=1)
+    event_description: str | None = None
+    poses: list[_Pose]
+    objects: dict[str, _Object]
+
+
+def read_records(
+    path: Path, known: set[str] | dict[str, str]
+) -> tuple[list[EventObservation], list[tuple[str, str]], int]:
+    """Return the records of ``path`` not in ``known`` (digests), the bad ones, and the known count.
+
+    A bad line is returned as (``<file> line <n>``, reason naming the key) and does not stop the
+    others; ``--append`` recognises a record by the digest of its line.
+    """
+    try:
+        lines = path.read_text(encoding="utf-8").splitlines()
+    except (OSError, UnicodeDecodeError) as err:
+        raise DatasetError(f"cannot read: {err}", file=path) from err
+    observations: list[EventObservation] = []
+    bad: list[tuple[str, str]] = []
+    already = 0
+    for number, line in enumerate(lines, start=1):
+        if not line.strip():
+            continue
+        digest = hashlib.sha256(line.encode("utf-8")).hexdigest()[:16]
+        if digest in known:
+            already += 1
+            continue
+        item = f"{path.name} line {number}"
+        try:
+            observations.append(_observation(line, digest))
+        except DatasetError as err:
+            bad.append(
+                (
+                    item,
+                    DatasetError(err.message, file=f"{path}:{number}", field=err.field).one_line(),
+                )
+            )
+    return observations, bad, already
+
+
+def _observation(line: str, digest: str) -> EventObservation:
+    try:
+        record = _Record.model_validate(json.loads(line))
+    except json.JSONDecodeError as err:
+        raise DatasetError(f"malformed JSON: {err.msg}") from None
+    except ValidationError as err:
+        key, message = first_problem(err)
+        raise DatasetError(message, field=key) from None
+    if record.end < record.start:
+        raise DatasetError(f"end {record.end} is before start {record.start}", field="end")
+    poses = tuple(
+        ObservationPose(
+            p.timestamp,
+            Pose(p.camera_odom[0], p.camera_odom[1]),
+            Pose(p.base_odom[0], p.base_odom[1]) if p.base_odom is not None else None,
+        )
+        for p in record.poses
+    )
+    sightings = tuple(
+        Sighting(
+            label=name,
+            object_class=obj.object_class,
+            role=obj.description,
+            first_t=obj.first_timestamp,
+            last_t=obj.last_timestamp,
+            first=obj.first_position,
+            last=obj.last_position,
+            appearance=None,
+        )
+        for name, obj in record.objects.items()
+    )
+    return EventObservation(
+        key=f"{record.batch}/{record.event}",
+        digest=digest,
+        start=record.start,
+        end=record.end,
+        location=record.location,
+        description=record.event_description or None,
+        poses=poses,
+        sightings=sightings,
+    )
