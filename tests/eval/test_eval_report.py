@@ -56,7 +56,8 @@ def test_failure_classes() -> None:
     assert classify_failure([2, 12], pruned) == "pruning"
     assert classify_failure(["blue_mug_0"], pruned) == "pruning"
     assert classify_failure([], pruned) == "unclassified"
-    assert classify_failure(["no_such_thing", 999], pruned) == "unclassified"
+    assert classify_failure(["no_such_thing"], pruned) == "unclassified"
+    assert classify_failure([999], pruned) == "pruning"  # ids come from the full graph
     assert classify_failure([2, 12], pruned, parsed=False) == "parse"
 
 

@@ -6,7 +6,7 @@ import pytest
 
 from eggraph.errors import EggError
 from eggraph.eval.captions import CaptionAnswerer, CaptionMemory
-from eggraph.eval.strategies import STRATEGIES, EdgelessView, get_strategy
+from eggraph.eval.strategies import STRATEGIES, get_strategy, restricted_copy
 from eggraph.formats.reference import view_to_reference_dict
 from eggraph.graph import View
 from eggraph.prune import Selection, TimeWindow
@@ -24,35 +24,54 @@ def test_the_registry_holds_the_tables_rows() -> None:
         get_strategy("remembr")
 
 
-def test_edgeless_view_hides_role_edges_but_keeps_nodes_and_locations() -> None:
+def test_the_edgeless_copy_keeps_every_id_but_no_role_edge() -> None:
     graph = tiny_scene()
-    full = graph.view()
-    edgeless = EdgelessView.of(full)
-    assert edgeless.spatial == full.spatial
-    assert edgeless.events == full.events
-    assert {e.kind for e in edgeless.event_edge_list()} == {"location"}
-    assert any(e.kind == "role" for e in full.event_edge_list())
-    shown = view_to_reference_dict(edgeless)
+    copy = restricted_copy(graph, roles=False)
+    assert copy.timezone == graph.timezone
+    assert set(copy.rooms) == set(graph.rooms)
+    assert set(copy.objects) == set(graph.objects)
+    assert set(copy.events) == set(graph.events)
+    assert copy.spatial_edges == graph.spatial_edges
+    located = {i: e for i, e in graph.event_edges.items() if e.kind == "location"}
+    assert copy.event_edges == located
+    assert copy.objects[2].positions == graph.objects[2].positions
+    assert [copy.events[i].room for i in (10, 11, 12)] == [0, 1, 0]
+    assert copy.objects_of_event(11) == []
+    assert graph.objects_of_event(11) == [5, 2]
+    shown = view_to_reference_dict(copy.view())
     assert shown["edges"]["event_object_edges"] == {}
     assert all(ev["involved_object_ids"] == [] for ev in shown["nodes"]["event_nodes"].values())
     assert shown["nodes"]["event_nodes"]["11"]["location"] == "office"
-    narrowed = edgeless.with_nodes({2, 5}, {11})
-    assert isinstance(narrowed, EdgelessView)
-    assert narrowed.event_edge_list() == []
 
 
-def test_egg_no_edges_prunes_like_egg() -> None:
+def test_copies_without_events_or_objects_drop_every_edge_to_them() -> None:
+    graph = tiny_scene()
+    spatial = restricted_copy(graph, events=False)
+    assert (set(spatial.objects), spatial.events, spatial.event_edges) == ({2, 3, 4, 5}, {}, {})
+    assert spatial.spatial_edges == graph.spatial_edges
+    eventful = restricted_copy(graph, objects=False)
+    assert (eventful.objects, eventful.spatial_edges) == ({}, {})
+    assert {e.kind for e in eventful.event_edges.values()} == {"location"}
+    assert eventful.events_in_room(1) == [11]
+
+
+def test_egg_no_edges_prunes_like_egg_and_shows_the_nodes_over_the_edgeless_copy() -> None:
     graph = tiny_scene()
     planner = TablePlanner(default=Selection(objects=frozenset({2})))
-    egg = get_strategy("egg").retrieve(graph, "q", planner, at("2025-07-12 12:00:00"))
-    edgeless = get_strategy("egg-no-edges").retrieve(graph, "q", planner, at("2025-07-12 12:00:00"))
-    assert isinstance(edgeless.view, EdgelessView)
+    now = at("2025-07-12 12:00:00")
+    strategy = get_strategy("egg-no-edges")
+    egg = get_strategy("egg").retrieve(graph, "q", planner, now)
+    edgeless = strategy.retrieve(graph, "q", planner, now)
     assert (edgeless.view.spatial, edgeless.view.events) == (egg.view.spatial, egg.view.events)
+    assert edgeless.view.graph is not graph
+    assert graph.events_of(2)
+    assert edgeless.view.graph.events_of(2) == []  # unreachable through the graph too
+    assert strategy.retrieve(graph, "q", planner, now).view.graph is edgeless.view.graph
     assert egg.staged is not None
     assert egg.staged.case == "objects"
 
 
-def test_baseline_views() -> None:
+def test_baseline_views_hold_only_their_representation() -> None:
     graph = tiny_scene()
     planner = TablePlanner()
     now = at("2025-07-12 12:00:00")
@@ -61,11 +80,13 @@ def test_baseline_views() -> None:
     full = get_strategy("egg-full").retrieve(graph, "q", planner, now).view
     assert set(spatial.spatial) == {0, 1, 2, 3, 4, 5}
     assert set(spatial.events) == set()
-    assert spatial.event_edge_list() == []
+    assert spatial.graph.events == {}
     assert set(events.events) == {10, 11, 12}
     assert set(events.spatial) == set()
+    assert events.graph.objects == {}
     assert events.event_edge_list() == []
     assert full.is_whole_graph
+    assert full.graph is graph
 
 
 # -- the caption memory ---------------------------------------------------------------------------

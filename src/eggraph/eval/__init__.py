@@ -32,7 +32,13 @@ from eggraph.eval.runner import (
     evaluate,
     get_reasoner,
 )
-from eggraph.eval.strategies import STRATEGIES, EdgelessView, Retrieval, Strategy, get_strategy
+from eggraph.eval.strategies import (
+    STRATEGIES,
+    Retrieval,
+    Strategy,
+    get_strategy,
+    restricted_copy,
+)
 from eggraph.eval.tokens import compression, count_tokens
 
 __all__ = [
@@ -42,7 +48,6 @@ __all__ = [
     "REASONERS",
     "STRATEGIES",
     "BinaryCounts",
-    "EdgelessView",
     "Evaluation",
     "Judge",
     "LexicalJudge",
@@ -68,6 +73,7 @@ __all__ = [
     "print_summary",
     "read_csv",
     "read_jsonl",
+    "restricted_copy",
     "score_answer",
     "summarize",
     "summarize_evaluation",

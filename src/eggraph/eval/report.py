@@ -27,6 +27,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from rich import box
 from rich.console import Console
 from rich.table import Table
 
@@ -110,19 +111,18 @@ def view_holds(view: View, node: int) -> bool:
 def classify_failure(needed: Iterable[int | str], view: View, *, parsed: bool = True) -> str:
     """Return why an answer failed: "parse", "pruning", "reasoning" or "unclassified" (§VI-D).
 
-    ``needed`` is the evidence the question's truth facts name, as node ids or object/room
-    names (resolved in ``view.graph``; names the graph lacks are ignored). An unreadable answer
-    is a parse failure whatever the evidence; otherwise the failure is pruning's when some
-    needed node is not in G_Q = ``view``, the reasoner's when all are, and unclassified when no
-    evidence is known.
+    ``needed`` is the evidence the question's truth facts name, as graph node ids (as
+    ``evidence_nodes`` maps them) or object/room names (resolved in ``view.graph``; names it
+    lacks are ignored). An unreadable answer is a parse failure whatever the evidence; otherwise
+    the failure is pruning's when some needed node is not in G_Q = ``view``, the reasoner's when
+    all are, and unclassified when no evidence is known.
     """
     if not parsed:
         return "parse"
-    graph = view.graph
     ids: set[int] = set()
     for ref in needed:
-        node = _named(graph, ref) if isinstance(ref, str) else ref
-        if node is not None and graph.has_node(node):
+        node = _named(view.graph, ref) if isinstance(ref, str) else ref
+        if node is not None:
             ids.add(node)
     if not ids:
         return "unclassified"
@@ -315,16 +315,33 @@ def _markdown_table(columns: Sequence[str], rows: Sequence[Sequence[str]]) -> st
     return "\n".join([line(columns), line(["---"] * len(columns)), *(line(r) for r in rows)])
 
 
+SHORT_LABELS = {
+    "F1_binary": "F1_bin",
+    "A_interval": "A_int",
+    "A_duration": "A_dur",
+    "A_position": "A_pos",
+    "A_unanswerable": "A_unans",
+}
+"""Terminal column labels, so that every metric fits 80 columns (the files keep full names)."""
+
+
 def print_summary(summaries: Sequence[StrategySummary], console: Console | None = None) -> None:
-    """Print the summary table with rich."""
+    """Print the summary with rich as two tables, accuracy then cost, to fit a terminal."""
     columns, rows = table_rows(summaries)
-    table = Table(title="EGG evaluation (§VI, Tables I–II)")
-    table.add_column(columns[0], no_wrap=True)
-    for name in columns[1:]:
-        table.add_column(name, justify="right")
-    for row in rows:
-        table.add_row(*row)
-    (console or Console()).print(table)
+    split = len(columns) - len(SIZE_COLUMNS)
+    out = console or Console()
+    for title, picked in (
+        ("EGG evaluation: accuracy (§VI, Tables I–II)", list(range(split))),
+        ("EGG evaluation: prompt size and latency", [0, *range(split, len(columns))]),
+    ):
+        table = Table(title=title, box=box.SIMPLE_HEAD, collapse_padding=True, pad_edge=False)
+        table.add_column(columns[0], no_wrap=True)
+        for n in picked[1:]:
+            label = SHORT_LABELS.get(columns[n], columns[n])
+            table.add_column(label, justify="right", no_wrap=True)
+        for row in rows:
+            table.add_row(*(row[n] for n in picked))
+        out.print(table)
 
 
 # -- failure analysis -----------------------------------------------------------------------------

@@ -48,9 +48,13 @@ class Reasoner:
 
 
 def _offline() -> Reasoner:
-    from eggraph.reason.offline import OfflineAnswerer, OfflinePlanner
+    """The offline reasoner: planner and answerer sharing one engine (one reading per question)."""
+    from eggraph.reason.offline.answerer import OfflineAnswerer
+    from eggraph.reason.offline.engine import OfflineEngine
+    from eggraph.reason.offline.planner import OfflinePlanner
 
-    return Reasoner("offline", OfflinePlanner(), OfflineAnswerer())
+    engine = OfflineEngine()
+    return Reasoner("offline", OfflinePlanner(engine), OfflineAnswerer(engine))
 
 
 REASONERS: dict[str, Callable[[], Reasoner]] = {"offline": _offline}

@@ -3,15 +3,19 @@
 Each strategy turns (graph, question, planner, now) into what the reasoner is shown:
 
 - ``egg`` — the paper's method: staged pruning (§V-B) through ``eggraph.prune.plan_and_prune``;
-- ``egg-no-edges`` — the same G_Q with its event→object edges withheld from the reasoner
-  ("w.o edges", Table II): an ``EdgelessView``, whose ``event_edge_list`` omits role edges, so
-  the serializer and any answerer reading edges through the view never see them. The event's
-  location stays (the reference JSON writes it as the event's ``location`` field, not an edge);
+- ``egg-no-edges`` — the same G_Q, pruned on the original graph, with its event→object (role)
+  edges withheld from the reasoner ("w.o edges", Table II). The event's location stays (the
+  reference JSON writes it as the event's ``location`` field);
 - ``egg-full`` — no pruning, G itself ("w.o pruning", Table II);
 - ``spatial-only`` — the Hydra-like baseline of Table I: G without event nodes and event edges;
-- ``event-only`` — event nodes only, no spatial node (and hence no edge);
+- ``event-only`` — event nodes only, no object and no edge to one (events keep their room);
 - ``caption-memory`` — the ReMEmbR-like baseline of Table I (``eggraph.eval.captions``): its own
   memory and its own answerer; it skips node questions, as the paper does.
+
+What a strategy removes must be out of the reasoner's reach, not only out of its view: an
+answerer may follow the graph's own indexes from a node it was shown. So the ablations and the
+graph baselines show their view over ``restricted_copy(G, ...)``, a copy of G with the same ids
+that holds only what the representation has (made once per graph).
 
 The reasoner reads ``Retrieval.view``; ``Retrieval.context`` is the JSON it is shown, which sizes
 the prompt (characters for compression, tokens). Graph strategies are shown the reference JSON
@@ -20,38 +24,92 @@ of their view (``eggraph.formats.reference.view_to_reference_dict``).
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterable
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any, Protocol
 
 from eggraph.errors import EggError
 from eggraph.eval.captions import CaptionAnswerer, CaptionMemory
 from eggraph.formats.reference import view_to_reference_dict
-from eggraph.graph import EventEdge, EventGroundingGraph, View
+from eggraph.graph import EventGroundingGraph, View
 from eggraph.prune import Planner, StagedResult, plan_and_prune
 from eggraph.reason.base import Answerer, Modality
 
 
-@dataclass(frozen=True)
-class EdgelessView(View):
-    """G_Q with its event→object (role) edges hidden: the "w.o edges" ablation (Table II).
+def restricted_copy(
+    graph: EventGroundingGraph, *, objects: bool = True, events: bool = True, roles: bool = True
+) -> EventGroundingGraph:
+    """Return a copy of ``graph`` with the same ids, without what the flags turn off.
 
-    Node sets are those of the pruned view; only ``event_edge_list`` differs, and views derived
-    from it with ``with_nodes`` stay edgeless.
+    Rooms are always kept (events keep their location). ``objects=False`` drops object nodes and
+    every edge to them; ``events=False`` drops event nodes and every event edge; ``roles=False``
+    drops only the event→object role edges. Histories and attribute records are shared, not
+    copied (the reasoner only reads them).
     """
+    copy = EventGroundingGraph(graph.timezone)
+    copy.attributes.update(graph.attributes)
+    for room in graph.rooms.values():
+        copy.add_room(
+            room.name,
+            room.position,
+            bounds=room.bounds,
+            layer=room.layer,
+            attributes=room.attributes,
+            id=room.id,
+        )
+    for obj in graph.objects.values() if objects else ():
+        node = copy.add_object(
+            obj.name, obj.object_class, obj.caption, attributes=obj.attributes, id=obj.id
+        )
+        node.positions = list(obj.positions)
+        node.states = list(obj.states)
+    for inclusion in graph.spatial_edges.values():
+        if copy.has_node(inclusion.parent) and copy.has_node(inclusion.child):
+            copy.add_spatial_edge(
+                inclusion.parent,
+                inclusion.child,
+                inclusion.start,
+                inclusion.end,
+                relation=inclusion.relation,
+                id=inclusion.id,
+            )
+    for event_id in graph.events_in_order() if events else ():
+        ev = graph.events[event_id]
+        copy.add_event(
+            ev.start,
+            ev.end,
+            ev.summary,
+            poses=ev.poses,
+            position=ev.position,
+            attributes=ev.attributes,
+            id=ev.id,
+        )
+        copy.events[ev.id].room = ev.room
+        for edge in graph.edges_of_event(ev.id):
+            if copy.has_node(edge.node) and (roles or edge.kind != "role"):
+                copy.add_event_edge(ev.id, edge.node, edge.role, kind=edge.kind, id=edge.id)
+    return copy
 
-    @classmethod
-    def of(cls, view: View) -> EdgelessView:
-        """Return ``view`` with its role edges hidden."""
-        return cls(view.graph, view.spatial, view.events)
 
-    def with_nodes(self, spatial: Iterable[int], events: Iterable[int]) -> View:
-        """Return an edgeless view over the same graph with the given node sets."""
-        return EdgelessView(self.graph, frozenset(spatial), frozenset(events))
+@dataclass
+class _Restricted:
+    """The ``restricted_copy`` of the last graph a strategy was given, made once per graph."""
 
-    def event_edge_list(self) -> list[EventEdge]:
-        """Return E^E' without its role edges (location edges stay)."""
-        return [e for e in super().event_edge_list() if e.kind != "role"]
+    objects: bool = True
+    events: bool = True
+    roles: bool = True
+    _made: tuple[EventGroundingGraph, EventGroundingGraph] | None = field(
+        default=None, repr=False, compare=False
+    )
+
+    def of(self, graph: EventGroundingGraph) -> EventGroundingGraph:
+        """Return the restricted copy of ``graph``."""
+        if self._made is None or self._made[0] is not graph:
+            copy = restricted_copy(
+                graph, objects=self.objects, events=self.events, roles=self.roles
+            )
+            self._made = (graph, copy)
+        return self._made[1]
 
 
 @dataclass(frozen=True)
@@ -96,13 +154,16 @@ class StagedEgg:
     name: str = "egg"
     edges: bool = True
     skips: frozenset[Modality] = frozenset()
+    _edgeless: _Restricted = field(default_factory=lambda: _Restricted(roles=False), repr=False)
 
     def retrieve(
         self, graph: EventGroundingGraph, question: str, planner: Planner, now: int
     ) -> Retrieval:
-        """Plan I_Q with ``planner`` and prune G to G_Q; hide role edges when ``edges`` is off."""
+        """Plan I_Q with ``planner`` and prune G to G_Q; withhold role edges when ``edges`` is off."""
         staged = plan_and_prune(graph, question, planner, now)
-        view = staged.view if self.edges else EdgelessView.of(staged.view)
+        view = staged.view
+        if not self.edges:
+            view = View(self._edgeless.of(graph), view.spatial, view.events)
         return Retrieval(view, view_to_reference_dict(view), staged=staged)
 
 
@@ -126,26 +187,29 @@ class SpatialOnly:
 
     name: str = "spatial-only"
     skips: frozenset[Modality] = frozenset()
+    _memory: _Restricted = field(default_factory=lambda: _Restricted(events=False), repr=False)
 
     def retrieve(
         self, graph: EventGroundingGraph, question: str, planner: Planner, now: int
     ) -> Retrieval:
-        """Return every spatial node and no event."""
-        return _shown(View(graph, graph.view().spatial, frozenset()))
+        """Return every spatial node of G and no event."""
+        return _shown(self._memory.of(graph).view())
 
 
 @dataclass
 class EventOnly:
-    """``event-only``: the event nodes of G with no spatial node, hence no edge."""
+    """``event-only``: the event nodes of G, no spatial node in view and no object behind it."""
 
     name: str = "event-only"
     skips: frozenset[Modality] = frozenset()
+    _memory: _Restricted = field(default_factory=lambda: _Restricted(objects=False), repr=False)
 
     def retrieve(
         self, graph: EventGroundingGraph, question: str, planner: Planner, now: int
     ) -> Retrieval:
-        """Return every event and no spatial node."""
-        return _shown(View(graph, frozenset(), graph.view().events))
+        """Return every event of G and no spatial node."""
+        memory = self._memory.of(graph)
+        return _shown(View(memory, frozenset(), memory.view().events))
 
 
 @dataclass
