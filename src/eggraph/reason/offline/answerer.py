@@ -603,6 +603,8 @@ class _Solver:
                 r.nodes_used.append(event.id)
             else:
                 t = self.moment()
+        elif a.present and a.time.point is None:
+            t = self.now
         else:
             t = self.moment()
         room = self.room_at(obj, t, r)
@@ -665,7 +667,7 @@ class _Solver:
             return
         events = self.events()
         event = self.pick_event(events, r)
-        r.time = event.start
+        r.time = event.end if a.endpoint == "end" else event.start
         r.interval = (event.start, event.end)
         r.duration = (event.end - event.start) / NS_PER_S
         r.nodes_used.append(event.id)

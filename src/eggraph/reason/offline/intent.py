@@ -21,6 +21,7 @@ around a noun, the words after "before") and at the graph's own vocabulary (``Gr
 
 from __future__ import annotations
 
+import re
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from enum import Enum
@@ -232,6 +233,13 @@ _FOCUS_NOUNS = frozenset(
         "done",
     ]
 )
+_TIME_META = frozenset("start begin end finish stop last take".split())
+"""Verbs about an occasion's time, not its content: "when did the call start", "how long did it take"."""
+_TIME_FOCI = frozenset({"time", "interval", "duration", "since"})
+MOTION = frozenset(
+    "arrive come enter reach get go move end land appear bring return stay remain be".split()
+)
+"""Verbs that, with an object and a room, say only that the object came to be in the room."""
 _PRONOUNS = frozenset(["it", "them", "they", "this", "that", "these", "those", "one", "ones"])
 _DETERMINERS = frozenset(
     [
@@ -317,6 +325,8 @@ class Analysis:
     target: Mention | None = None
     state: str | None = None
     copula: bool = False  # "where IS the mug", "is the mug in the kitchen"
+    present: bool = False  # the copula is in the present tense: "where is", not "where was"
+    endpoint: str = "start"  # which end of an occasion a time question asks for
     notes: list[str] = field(default_factory=list)
 
     @property
@@ -327,7 +337,8 @@ class Analysis:
 
 def detect_modality(question: str) -> Modality:
     """Return the modality a question asks for, from its words alone (no graph needed)."""
-    return _detect_focus(_strip_prefix(tokenize(normalize(question))), {})[1]
+    body, yesno = _strip_prefix(tokenize(normalize(question)))
+    return _detect_focus(body, {}, yesno)[1]
 
 
 class Analyzer:
@@ -342,19 +353,20 @@ class Analyzer:
         tokens = tokenize(norm)
         time = parse_time(norm, now, self.index.graph.timezone)
         used = [any(a <= t.start < b for a, b in time.spans) for t in tokens]
-        body = _strip_prefix(tokens)
+        body, yesno = _strip_prefix(tokens)
         skip = len(tokens) - len(body)
         for i in range(skip):
             used[i] = True
         focus_info: dict[str, object] = {}
-        focus, default_modality = _detect_focus(body, focus_info)
+        focus, default_modality = _detect_focus(body, focus_info, yesno)
         relation, immediate, anchor_range = _find_relation(tokens, used, skip, focus)
         main_idx = [i for i in range(len(tokens)) if not used[i] and not _in(i, anchor_range)]
-        main = self._clause(tokens, main_idx, used)
+        drop = _TIME_META if focus.value in _TIME_FOCI else frozenset()
+        main = self._clause(tokens, main_idx, drop)
         anchor = None
         if anchor_range is not None:
             anchor_idx = [i for i in range(*anchor_range) if not used[i]]
-            anchor = self._clause(tokens, anchor_idx, used)
+            anchor = self._clause(tokens, anchor_idx, drop)
             if anchor.empty and not anchor.pronoun:
                 anchor, relation = None, None
         words = {t.lemma for i, t in enumerate(tokens) if i in main_idx} | {
@@ -363,7 +375,11 @@ class Analyzer:
         analysis = Analysis(
             question, focus, default_modality, time, main, anchor, relation, immediate
         )
+        analysis.endpoint = (
+            "end" if {"end", "finish", "stop", "ended", "finished", "stopped"} & words else "start"
+        )
         analysis.copula = bool(focus_info.get("copula"))
+        analysis.present = bool(focus_info.get("present"))
         analysis.count_of = str(focus_info.get("count_of", "objects"))
         self._selectors(analysis, tokens, main_idx, words)
         analysis.target = self._target(analysis, tokens, focus_info)
@@ -380,7 +396,7 @@ class Analyzer:
 
     # -- clauses -----------------------------------------------------------------------------
 
-    def _clause(self, tokens: list[Token], idx: list[int], used: list[bool]) -> Clause:
+    def _clause(self, tokens: list[Token], idx: list[int], drop: frozenset[str]) -> Clause:
         clause = Clause()
         index = self.index
         taken: set[int] = set()
@@ -422,6 +438,7 @@ class Analyzer:
                 or lem in _POSITION_WORDS
                 or lem in _GENERIC_OBJECT
                 or lem in _WH
+                or lem in drop
             ):
                 continue
             residual_lemmas.append(lem)
@@ -716,29 +733,60 @@ def _fit(
     return chosen, False
 
 
-def _strip_prefix(tokens: list[Token]) -> list[Token]:
-    """Drop polite wrappers ("can you tell me", "do you know") and a leading "whether"/"if"."""
+_YESNO_PREFIXES: tuple[tuple[str, ...], ...] = tuple(
+    tuple(p.split())
+    for p in (
+        "true or false",
+        "yes or no",
+        "is it true that",
+        "is it correct that",
+        "is it the case that",
+        "is it true",
+        "confirm that",
+        "confirm whether",
+        "check whether",
+        "check if",
+        "tell me whether",
+        "tell me if",
+        "whether",
+        "if",
+    )
+)
+
+
+def _strip_prefix(tokens: list[Token]) -> tuple[list[Token], bool]:
+    """Drop polite wrappers ("can you tell me", "do you know") from the front of a question.
+
+    Returns the rest and whether a wrapper made it a yes/no question ("true or false: ...",
+    "is it true that ...", "tell me whether ...").
+    """
     words = [t.text for t in tokens]
-    changed = True
     start = 0
+    yesno = False
+    changed = True
     while changed:
         changed = False
-        for prefix in _PREFIXES:
+        for prefix in (*_YESNO_PREFIXES, *_PREFIXES):
             if tuple(words[start : start + len(prefix)]) == prefix:
                 start += len(prefix)
+                yesno = yesno or prefix in _YESNO_PREFIXES
                 changed = True
                 break
-        while start < len(words) and words[start] in (",", ":", "that"):
+        while start < len(words) and words[start] in (",", ":", "that", "-"):
             start += 1
             changed = True
-    return tokens[start:]
+    return tokens[start:], yesno
 
 
-def _detect_focus(body: list[Token], info: dict[str, object]) -> tuple[Focus, Modality]:
+def _detect_focus(
+    body: list[Token], info: dict[str, object], yesno: bool = False
+) -> tuple[Focus, Modality]:
     """Return the focus and its default modality from the question's leading words."""
     words = [t.text for t in body if t.kind != "punct"]
     lemmas = [t.lemma for t in body if t.kind != "punct"]
     focus = _focus_of(words, lemmas, info)
+    if yesno:
+        focus = Focus.YESNO
     modality = DEFAULT_MODALITY[focus]
     if focus in (Focus.LOCATION, Focus.ROOM) and _POSITION_WORDS & set(words):
         modality = Modality.POSITION
@@ -749,8 +797,6 @@ def _focus_of(words: list[str], lemmas: list[str], info: dict[str, object]) -> F
     text = " " + " ".join(words) + " "
     # position of the first wh-word that starts a clause
     wh = next((i for i, w in enumerate(words) if w in _WH), None)
-    if " true or false" in text or text.startswith(" is it true") or text.startswith(" true "):
-        return Focus.YESNO
     imperative = words[0] if words else ""
     if imperative in ("list", "name", "identify", "enumerate"):
         info["wh_at"] = 0
@@ -760,8 +806,6 @@ def _focus_of(words: list[str], lemmas: list[str], info: dict[str, object]) -> F
     if imperative in ("count",):
         info["wh_at"] = 0
         return Focus.COUNT
-    if imperative in ("whether", "if"):
-        return Focus.YESNO
     if words and words[0] in _AUX and (wh is None or (wh > 0 and not _embedded_wh(words, wh))):
         # "did I make coffee ...?" unless the aux wraps an embedded wh-question
         return Focus.YESNO
@@ -777,7 +821,12 @@ def _focus_of(words: list[str], lemmas: list[str], info: dict[str, object]) -> F
     nxt = rest[0] if rest else ""
     info["wh_at"] = wh
     info["copula"] = nxt in ("is", "are", "was", "were", "am")
+    info["present"] = nxt in ("is", "are", "am")
     if w0 == "how":
+        if re.match(r" (many|much) (minutes|hours|seconds|mins|secs|time) ", rest_text) and not (
+            rest_text.startswith(" many times ")
+        ):
+            return Focus.DURATION
         if rest_text.startswith(" many ") or (
             rest_text.startswith(" much ") and " time " not in rest_text
         ):
@@ -820,8 +869,15 @@ def _focus_of(words: list[str], lemmas: list[str], info: dict[str, object]) -> F
         return Focus.LOCATION
     if w0 in ("who", "whom", "whose", "why"):
         return Focus.ACTIVITY
-    # what / which
-    head = nxt
+    # what / which: the head noun, past copulas, determiners and order words
+    head_at = 0
+    while head_at < len(rest) and (
+        rest[head_at] in ("is", "was", "are", "were", "be", "been")
+        or rest[head_at] in _DETERMINERS
+        or rest[head_at] in _ORDER_FIRST | _ORDER_LAST | {"exact", "precise", "very", "most"}
+    ):
+        head_at += 1
+    head = rest[head_at] if head_at < len(rest) else ""
     if head in ("time", "hour", "date", "day", "moment") or rest_text.startswith(" exact time "):
         if " period " in rest_text or " interval " in rest_text:
             return Focus.INTERVAL
@@ -867,15 +923,6 @@ def _focus_of(words: list[str], lemmas: list[str], info: dict[str, object]) -> F
         or " happen " in rest_text
     ):
         return Focus.ACTIVITY
-    if head in ("is", "was", "are", "were") and len(rest) > 1 and rest[1] in ("the", "my"):
-        # "what is the first thing ..." / "what was the last activity ..."
-        tail = set(rest[2:6])
-        if tail & {"activity", "event", "action", "task"}:
-            return Focus.ACTIVITY
-        if tail & {"time", "moment"}:
-            return Focus.TIME
-        if tail & {"duration"}:
-            return Focus.DURATION
     return Focus.OBJECT
 
 

@@ -190,8 +190,6 @@ SCAFFOLD: frozenset[str] = frozenset(
         "instance",
         "happen",
         "occur",
-        "take",
-        "place",
         "tell",
         "know",
         "remember",

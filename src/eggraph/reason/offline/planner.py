@@ -65,27 +65,18 @@ class OfflinePlanner:
         analysis = self.engine.analysis(graph, question, now)
         index = self.engine.index(graph)
         kept = view.spatial
+        main = analysis.main
         objects: set[int] = set()
-        mentions = list(analysis.main.mentions)
-        if analysis.anchor is not None:
-            mentions += analysis.anchor.mentions
-        for mention in mentions:
+        for mention in main.mentions:
             objects |= {o for o in mention.candidates if o in kept}
         events: set[int] = set()
-        concepts = analysis.main.concepts
-        if concepts:
-            events |= index.match_events(concepts, within=view.events).ids
+        if main.concepts:
+            events |= index.match_events(main.concepts, within=view.events).ids
+        elif not main.mentions:
+            # the main clause names nothing: every event of G^(1) may hold the answer
+            events |= view.events
         if analysis.anchor is not None:
             events |= anchor_events(analysis, view, index)
-        named_nothing = not mentions and not concepts
-        if named_nothing or (analysis.anchor is not None and not concepts and not mentions):
-            events |= view.events
-        if (
-            analysis.focus is Focus.OBJECT
-            and analysis.target is not None
-            and analysis.target.generic
-        ):
-            events |= view.events if not concepts and analysis.main.light else set()
         return frozenset(objects), frozenset(events)
 
 

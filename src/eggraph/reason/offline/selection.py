@@ -12,7 +12,7 @@ from collections.abc import Iterable
 
 from eggraph.graph import EventGroundingGraph, View
 from eggraph.reason.offline.grounding import GraphIndex
-from eggraph.reason.offline.intent import Analysis, Clause, Focus, Mention
+from eggraph.reason.offline.intent import MOTION, Analysis, Clause, Focus, Mention
 
 
 def room_is_predicate(a: Analysis) -> bool:
@@ -22,7 +22,10 @@ def room_is_predicate(a: Analysis) -> bool:
     in the kitchen?" ask about containment (spatial edges); no activity restricts them.
     """
     main = a.main
-    if not main.rooms or main.concepts or main.light or a.anchor is not None:
+    motion_only = all(c.alternatives[0][0] <= MOTION for c in main.concepts)
+    if not main.rooms or not motion_only or a.anchor is not None:
+        return False
+    if (main.concepts or main.light) and (a.target is None or a.target.generic):
         return False
     if a.target is not None and not a.target.generic:
         return a.focus in (

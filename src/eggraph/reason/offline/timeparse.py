@@ -204,6 +204,10 @@ def parse_time(text: str, now: int, tz: str) -> TimeExpr:
         nonlocal day_lo, day_hi
         day_lo, day_hi = lo, hi
 
+    # -- "now" itself restricts nothing, but its words are not content ---------------------------
+    scan.find(
+        r"\b(?:right\s+now|just\s+now|at\s+the\s+moment|at\s+present|currently|presently|now)\b"
+    )
     # -- sliding windows and offsets from now ------------------------------------------------
     for m in scan.find(
         r"\b(?:in|during|within|over|for|from)?\s*(?:the\s+)?(?:last|past|previous|preceding)\s+"
