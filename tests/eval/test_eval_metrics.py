@@ -248,16 +248,15 @@ def test_summary_of_nothing_is_all_not_applicable() -> None:
     assert set(summarize([]).values()) == {None}
 
 
-def test_unanswerable_questions_reward_unknown_and_stay_out_of_modality_metrics() -> None:
-    abstained = score_answer(Modality.BINARY, None, None, answerable=False)
-    guessed = score_answer(Modality.BINARY, None, False, answerable=False)
-    assert (abstained.score, guessed.score) == (1.0, 0.0)
+def test_unanswerable_questions_are_scored_but_kept_out_of_the_paper_s_metrics() -> None:
+    right = score_answer(Modality.BINARY, True, True)
+    wrong = score_answer(Modality.BINARY, True, False)
     rows = [
-        ScoredRow(Modality.BINARY, None, None, abstained, answerable=False),
-        ScoredRow(Modality.BINARY, None, False, guessed, answerable=False),
+        ScoredRow(Modality.BINARY, True, True, right, answerable=False),
+        ScoredRow(Modality.BINARY, True, False, wrong, answerable=False),
         _row(Modality.BINARY, False, False),
     ]
     summary = summarize(rows)
     assert summary["A_unanswerable"] == 0.5
     assert summary["F1_binary"] == 1.0  # only the answerable question, a true negative
-    assert summary["A_all"] == pytest.approx(2 / 3)
+    assert summary["A_all"] == 1.0

@@ -85,7 +85,7 @@ def test_simulator_jsonl_keeps_now_intent_facts_and_seed(tmp_path: Path) -> None
         {"question": "Where is the mug?", "modality": "position", "answer": [1, 2, 3],
          "now": "2025-07-12 12:00:00", "intent": "position_of_object",
          "facts": [{"object": "red_mug_0"}], "answerable": True, "seed": 7},
-        {"question": "Was the drone used?", "modality": "binary", "answer": None,
+        {"question": "Was the drone used?", "modality": "binary", "answer": True,
          "now": 1752321600000000000, "intent": "unseen_object", "facts": [],
          "answerable": False, "seed": 7},
     ]  # fmt: skip
@@ -97,7 +97,7 @@ def test_simulator_jsonl_keeps_now_intent_facts_and_seed(tmp_path: Path) -> None
     assert first.intent == "position_of_object"
     assert first.facts == [{"object": "red_mug_0"}]
     assert first.seed == 7
-    assert second.answer is None
+    assert second.answer is True
     assert not second.answerable
     assert second.now == 1752321600000000000
 

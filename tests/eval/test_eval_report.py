@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import csv
 import json
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import pytest
@@ -144,8 +144,8 @@ def test_write_reports_writes_every_output_with_the_header(
 
     markdown = (out / "summary.md").read_text(encoding="utf-8")
     assert "- seed: null" in markdown
-    assert "| Strategy | n | A_all |" in markdown
-    assert "| egg | 8 | 0.50 |" in markdown
+    assert "| Strategy | n | unans. | A_all |" in markdown
+    assert "| egg | 8 | 0 | 0.50 |" in markdown
     assert "A_duration" in markdown
     assert "F1_binary" in markdown
 
@@ -170,3 +170,22 @@ def test_summary_prints_as_a_rich_table(evaluation: Evaluation) -> None:
     assert "caption-memory" in text
     assert "A_all" in text
     assert "n/a" in text
+
+
+def test_unanswerable_questions_are_counted_apart_and_left_out_of_the_failure_analysis(
+    tmp_path: Path,
+) -> None:
+    unanswerable = replace(RECORDS[4], index=8, answerable=False)  # pruned away, and unknowable
+    evaluation = evaluate(tiny_scene(), [*RECORDS, unanswerable], REASONER, strategies=["egg"])
+    (summary,) = summarize_evaluation(evaluation)
+    assert (summary.questions, summary.unanswerable) == (9, 1)
+    assert summary.metrics["A_all"] == 0.5  # the eight answerable questions, as before
+    assert summary.metrics["A_unanswerable"] == 0.0
+    assert sum(summary.failures.values()) == 4
+    write_reports(evaluation, tmp_path)
+    failures = (tmp_path / "failures.md").read_text(encoding="utf-8")
+    assert "| egg | 8 | time_point |" not in failures
+    assert "| egg | 4 | time_point |" in failures
+    lines = (tmp_path / "questions.jsonl").read_text(encoding="utf-8").splitlines()
+    last = json.loads(lines[-1])
+    assert (last["index"], last["answerable"], last["failure"]) == (8, False, "pruning")

@@ -49,7 +49,7 @@ def register(app: typer.Typer) -> None:
         from eggraph.cli.common import fail_on_egg_error
         from eggraph.clock import coerce_time
         from eggraph.eval.metrics import get_judge
-        from eggraph.eval.qa import load_qa
+        from eggraph.eval.qa import activity_spans, load_qa
         from eggraph.eval.report import print_summary, write_reports
         from eggraph.eval.runner import DEFAULT_STRATEGIES, evaluate, get_reasoner
         from eggraph.eval.strategies import get_strategy
@@ -60,6 +60,8 @@ def register(app: typer.Typer) -> None:
             text_judge = get_judge(judge)
             qa_file = qa if qa is not None else _default_qa(source)
             records = load_qa(qa_file)
+            truth = _truth_of(source, qa_file)
+            spans = activity_spans(truth) if truth is not None else None
             graph = _graph_of(source, timezone)
             asked_at = coerce_time(now, graph.timezone, field="--now") if now else None
             brain = get_reasoner(reasoner)
@@ -74,7 +76,12 @@ def register(app: typer.Typer) -> None:
                     trials=trials,
                     now=asked_at,
                     judge=text_judge,
-                    header={"source": str(source), "qa": str(qa_file)},
+                    header={
+                        "source": str(source),
+                        "qa": str(qa_file),
+                        "truth": str(truth) if truth is not None else None,
+                    },
+                    activity_spans=spans,
                     on_question=lambda: progress.advance(task),
                 )
             summaries = write_reports(evaluation, out)
@@ -90,6 +97,14 @@ def _default_qa(source: Path) -> Path:
         if source.is_dir() and (source / name).is_file():
             return source / name
     raise EggError("no QA set given and none found in the source folder", field="--qa")
+
+
+def _truth_of(source: Path, qa_file: Path) -> Path | None:
+    """Return the simulator's truth log beside the dataset or the QA set, if there is one."""
+    for folder in (source, qa_file.parent):
+        if folder.is_dir() and (folder / "truth.json").is_file():
+            return folder / "truth.json"
+    return None
 
 
 def _graph_of(source: Path, timezone: str) -> EventGroundingGraph:

@@ -23,10 +23,12 @@ F1 for node, 0/1 correctness for every other modality. (With Table II's modality
 28 binary, 18 node, 10 time — this weighting reproduces the paper's A^all to within 0.01.)
 
 An unknown answer (``Answer.confidence == 0``, or the modality's unknown value) scores 0 in every
-modality, even when the gold node list is empty. The exception is a question the memory cannot
-answer (the simulator marks it ``answerable: false``): there "unknown" is the right answer and
-scores 1, anything else 0. Such questions count in A^all and in their own A^unanswerable, never
-in their modality's metric (a binary question without a gold True/False has no place in F1). A predicted value that does not have the
+modality, even when the gold node list is empty.
+
+A question the simulator marks ``answerable: false`` — the robot's observations alone do not give
+its (truth) answer — is scored against that answer like any other, but kept out of A^all and of
+its modality's metric: no memory of what the robot saw could earn it. Its mean score is reported
+apart, as A^unanswerable. A predicted value that does not have the
 modality's form (a malformed time string, a node "list" that is a number) also scores 0 and is
 marked as a parse failure for the failure analysis.
 """
@@ -270,19 +272,14 @@ def score_answer(
     question: str = "",
     judge: Judge | None = None,
     timezone: str = "UTC",
-    answerable: bool = True,
 ) -> Scored:
     """Score one answer ``value`` against the ``gold`` answer of a question in ``modality``.
 
     ``gold`` has the modality's form as read by ``eggraph.eval.qa`` (times as wall-clock strings in
     the scene ``timezone``); ``value`` is ``Answer.value``. ``judge`` scores text (default
-    ``LexicalJudge``). Unknown answers and unreadable values score 0; when ``answerable`` is
-    False, an unknown answer scores 1 and any other 0.
+    ``LexicalJudge``). Unknown answers and unreadable values score 0.
     """
-    unknown = is_unknown(modality, value, confidence)
-    if not answerable:
-        return Scored(float(unknown), unknown=unknown)
-    if unknown:
+    if is_unknown(modality, value, confidence):
         return Scored(0.0, unknown=True)
     if modality is Modality.TEXT:
         if not isinstance(value, str):
@@ -372,11 +369,11 @@ def summarize(rows: Iterable[ScoredRow]) -> dict[str, float | None]:
     """Return every metric of ``METRICS`` over scored rows.
 
     A metric with no question gets None (the paper's ✗). F1^binary is the corpus-level F1 of the
-    answerable binary rows, not a mean of per-question scores.
+    binary rows, not a mean of per-question scores. Unanswerable rows feed only A^unanswerable.
     """
     listed = list(rows)
-    summary: dict[str, float | None] = {"A_all": _mean([r.scored.score for r in listed])}
     answerable = [r for r in listed if r.answerable]
+    summary: dict[str, float | None] = {"A_all": _mean([r.scored.score for r in answerable])}
     for modality, metric in METRIC_OF_MODALITY.items():
         mine = [r for r in answerable if r.modality is modality]
         if modality is Modality.BINARY:

@@ -4,7 +4,7 @@ The paper's dataset (§VI-A) pairs each question with a gold answer in one of fo
 reference implementation stores it as a pipe-delimited CSV ``query|modality|answer``. The
 simulator writes the same CSV and a JSONL with more per question: the ``now`` it was asked at,
 its intent, the truth facts it was generated from (which the failure analysis maps to graph
-nodes), whether it is answerable at all, and the seed.
+nodes), whether the robot's observations alone give its answer, and the seed.
 
 Gold answers take the modality's form (see ``Modality``):
 
@@ -59,12 +59,13 @@ class QARecord:
         index: position in the file, from 0 (stable id of the question in every report).
         question: the question text.
         modality: the answer form asked for.
-        answer: the gold answer (see the module table); None for an unanswerable question.
+        answer: the gold answer (see the module table).
         now: when the question is asked — ns, a scene-local wall-clock string, or None (then the
             runner's ``now`` applies).
         intent: the generator's question family (JSONL only), e.g. "last_room_of_object".
         facts: the truth facts behind the answer (JSONL only), as written.
-        answerable: False when the memory cannot hold the answer; the right answer is "unknown".
+        answerable: False when the robot's observations alone do not give the gold (truth)
+            answer; such a question is scored but kept out of the paper's metrics.
         seed: the generator's seed (JSONL only).
         line: the 1-based line of the file it came from.
     """
@@ -149,8 +150,7 @@ def _record_from_json(file: Path, number: int, index: int, doc: dict[str, Any]) 
     answerable = doc.get("answerable", True)
     if not isinstance(answerable, bool):
         raise _bad(file, number, "answerable", f"expected true or false, got {answerable!r}")
-    raw = doc.get("answer")
-    gold = None if not answerable and raw is None else _gold_from_json(file, number, modality, raw)
+    gold = _gold_from_json(file, number, modality, doc.get("answer"))
     now = doc.get("now")
     if now is not None and (isinstance(now, bool) or not isinstance(now, (int, str))):
         raise _bad(file, number, "now", f"expected ns or 'YYYY-MM-DD HH:MM:SS', got {now!r}")
@@ -280,6 +280,18 @@ def _read_text(file: Path) -> str:
     except UnicodeDecodeError as err:
         line = file.read_bytes()[: err.start].count(b"\n") + 1
         raise EggError("not UTF-8 text", file=file, field=f"line {line}") from None
+
+
+def activity_spans(truth_file: str | Path) -> dict[int, tuple[int, int]]:
+    """Return observed activity id → (start, end) ns from the simulator's ``truth.json``.
+
+    The JSONL's event facts name simulator activities; their spans find the graph events built
+    from them (``eggraph.eval.report.evidence_nodes``). Unobserved activities have no event.
+    """
+    from eggraph.sim.truth import load_truth
+
+    truth = load_truth(Path(truth_file))
+    return {a.id: (a.start, a.end) for a in truth.activities if a.observed}
 
 
 def modality_counts(records: Sequence[QARecord]) -> dict[str, int]:

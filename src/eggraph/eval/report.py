@@ -22,7 +22,7 @@ import io
 import json
 import statistics
 import tempfile
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -46,13 +46,19 @@ WORST_PER_STRATEGY = 5
 # -- evidence and failure classes -----------------------------------------------------------------
 
 
-def evidence_nodes(facts: Any, graph: EventGroundingGraph) -> frozenset[int]:
+def evidence_nodes(
+    facts: Any,
+    graph: EventGroundingGraph,
+    activity_spans: Mapping[int, tuple[int, int]] | None = None,
+) -> frozenset[int]:
     """Return the ids of the graph nodes that a question's truth facts name.
 
-    Facts are walked as JSON: a string equal to an object's or a room's name names that node;
-    a mapping with ``start`` and ``end`` (ns, or wall-clock strings in the scene timezone) names
-    the graph event that overlaps that interval most (an activity the robot saw becomes the
-    event built from it). Anything else names nothing. None or no match gives the empty set.
+    Facts are walked as JSON: a string equal to an object's or a room's name names that node
+    (the simulator's ``{"kind": "object", "name": ...}``); a mapping with ``start`` and ``end``
+    (ns, or wall-clock strings in the scene timezone) names the graph event that overlaps that
+    interval most; a mapping ``{"kind": "event", "id": n}`` does the same with the span of
+    activity ``n`` from ``activity_spans`` (``eggraph.eval.qa.activity_spans``), since graph
+    event ids are the builder's, not the simulator's. Anything else names nothing.
     """
     found: set[int] = set()
     stack = [facts]
@@ -63,7 +69,11 @@ def evidence_nodes(facts: Any, graph: EventGroundingGraph) -> frozenset[int]:
             if node is not None:
                 found.add(node)
         elif isinstance(item, dict):
-            event = _event_of_span(graph, item.get("start"), item.get("end"))
+            start, end = item.get("start"), item.get("end")
+            activity = item.get("id") if item.get("kind") == "event" else None
+            if activity_spans and isinstance(activity, int) and activity in activity_spans:
+                start, end = activity_spans[activity]
+            event = _event_of_span(graph, start, end)
             if event is not None:
                 found.add(event)
             stack.extend(item.values())
@@ -136,13 +146,17 @@ def classify_failure(needed: Iterable[int | str], view: View, *, parsed: bool = 
 class StrategySummary:
     """One strategy's row of Tables I–II.
 
-    ``metrics`` are the trial means of each trial's metrics and ``spread`` their sample standard
-    deviation (None with one trial); sizes and latency are per-question means over all trials;
-    ``failures`` counts failed answers by class over all trials.
+    ``questions`` counts the questions answered per trial, ``unanswerable`` how many of them the
+    observations cannot answer (kept out of the paper's metrics), ``skipped`` those the strategy
+    cannot answer by construction. ``metrics`` are the trial means of each trial's metrics and
+    ``spread`` their sample standard deviation (None with one trial); sizes and latency are
+    per-question means over all trials; ``failures`` counts the failed answerable questions by
+    class over all trials.
     """
 
     strategy: str
     questions: int
+    unanswerable: int
     skipped: int
     trials: int
     metrics: dict[str, float | None]
@@ -158,6 +172,7 @@ class StrategySummary:
         return {
             "strategy": self.strategy,
             "questions": self.questions,
+            "unanswerable": self.unanswerable,
             "skipped": self.skipped,
             "trials": self.trials,
             "metrics": self.metrics,
@@ -179,11 +194,14 @@ def summarize_evaluation(evaluation: Evaluation) -> list[StrategySummary]:
         per_trial = [summarize(_scored(r for r in mine if r.trial == t)) for t in range(trials)]
         metrics = {m: _mean_or_none([s[m] for s in per_trial]) for m in METRICS}
         spread = {m: _stdev_or_none([s[m] for s in per_trial]) for m in METRICS}
-        failures = {kind: sum(r.failure == kind for r in mine) for kind in FAILURE_KINDS}
+        failures = {
+            kind: sum(r.failure == kind for r in mine if r.answerable) for kind in FAILURE_KINDS
+        }
         summaries.append(
             StrategySummary(
                 strategy=name,
                 questions=len(mine) // trials,
+                unanswerable=sum(not r.answerable for r in mine) // trials,
                 skipped=evaluation.skipped.get(name, 0) // trials,
                 trials=trials,
                 metrics=metrics,
@@ -230,16 +248,20 @@ def shown_metrics(summaries: Sequence[StrategySummary]) -> list[str]:
 
 
 def table_rows(summaries: Sequence[StrategySummary]) -> tuple[list[str], list[list[str]]]:
-    """Return the summary table's column names and formatted rows (paper-style, 2 decimals)."""
+    """Return the summary table's column names and formatted rows (paper-style, 2 decimals).
+
+    ``n`` counts the answerable questions the metrics are computed over, ``unans.`` the others.
+    """
     metrics = shown_metrics(summaries)
-    columns = ["Strategy", "n", *metrics, *SIZE_COLUMNS]
+    columns = ["Strategy", "n", "unans.", *metrics, *SIZE_COLUMNS]
     rows = []
     for s in summaries:
         values = [_fmt(s.metrics[m]) for m in metrics]
         rows.append(
             [
                 s.strategy,
-                str(s.questions),
+                str(s.questions - s.unanswerable),
+                str(s.unanswerable),
                 *values,
                 f"{s.tokens:.0f}",
                 f"{100 * s.compression:.2f} %",
@@ -282,6 +304,7 @@ def summary_csv(evaluation: Evaluation, summaries: Sequence[StrategySummary]) ->
         [
             "strategy",
             "questions",
+            "unanswerable",
             "skipped",
             "trials",
             *metrics,
@@ -296,6 +319,7 @@ def summary_csv(evaluation: Evaluation, summaries: Sequence[StrategySummary]) ->
             [
                 s.strategy,
                 s.questions,
+                s.unanswerable,
                 s.skipped,
                 s.trials,
                 *("" if s.metrics[m] is None else repr(s.metrics[m]) for m in metrics),
@@ -326,21 +350,22 @@ SHORT_LABELS = {
 
 
 def print_summary(summaries: Sequence[StrategySummary], console: Console | None = None) -> None:
-    """Print the summary with rich as two tables, accuracy then cost, to fit a terminal."""
+    """Print the summary with rich as two tables, accuracy then the rest, to fit a terminal."""
     columns, rows = table_rows(summaries)
-    split = len(columns) - len(SIZE_COLUMNS)
+    accuracy = [c for c in columns if c in METRICS and c != "A_unanswerable"]
+    rest = [c for c in columns[1:] if c not in accuracy]
     out = console or Console()
     for title, picked in (
-        ("EGG evaluation: accuracy (§VI, Tables I–II)", list(range(split))),
-        ("EGG evaluation: prompt size and latency", [0, *range(split, len(columns))]),
+        ("EGG evaluation: accuracy (§VI, Tables I–II)", accuracy),
+        ("EGG evaluation: questions, prompt size and latency", rest),
     ):
         table = Table(title=title, box=box.SIMPLE_HEAD, collapse_padding=True, pad_edge=False)
         table.add_column(columns[0], no_wrap=True)
-        for n in picked[1:]:
-            label = SHORT_LABELS.get(columns[n], columns[n])
-            table.add_column(label, justify="right", no_wrap=True)
+        for name in picked:
+            table.add_column(SHORT_LABELS.get(name, name), justify="right", no_wrap=True)
+        where = [columns.index(name) for name in picked]
         for row in rows:
-            table.add_row(*(row[n] for n in picked))
+            table.add_row(row[0], *(row[n] for n in where))
         out.print(table)
 
 
@@ -351,7 +376,11 @@ def failures_markdown(evaluation: Evaluation, summaries: Sequence[StrategySummar
     """Return ``failures.md``: failed answers by class per strategy, then the worst examples."""
     trials = evaluation.header["trials"]
     lines = ["# Failure analysis", "", *(f"- {line}" for line in header_lines(evaluation.header))]
-    lines += ["", f"Failed answers (score < 0.5) by class, over {trials} trial(s):", ""]
+    lines += [
+        "",
+        f"Failed answerable questions (score < 0.5) by class, over {trials} trial(s):",
+        "",
+    ]
     columns = ["Strategy", "failed", *FAILURE_KINDS]
     rows = [
         [s.strategy, str(sum(s.failures.values())), *(str(s.failures[k]) for k in FAILURE_KINDS)]
@@ -378,7 +407,8 @@ def _worst_rows(rows: Sequence[QuestionResult]) -> list[list[str]]:
     seen: set[tuple[str, int]] = set()
     picked: dict[str, int] = {}
     out = []
-    for r in sorted((r for r in rows if r.failure), key=lambda r: (r.score, r.trial, r.index)):
+    failed = (r for r in rows if r.failure and r.answerable)
+    for r in sorted(failed, key=lambda r: (r.score, r.trial, r.index)):
         key = (r.strategy, r.index)
         if key in seen or picked.get(r.strategy, 0) >= WORST_PER_STRATEGY:
             continue

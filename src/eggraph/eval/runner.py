@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import platform
 import time
-from collections.abc import Callable, Iterable, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from importlib import metadata
 from typing import Any
@@ -163,6 +163,7 @@ def evaluate(
     now: int | None = None,
     judge: Judge | None = None,
     header: dict[str, Any] | None = None,
+    activity_spans: Mapping[int, tuple[int, int]] | None = None,
     on_question: Callable[[], None] | None = None,
 ) -> Evaluation:
     """Answer and score every question with every strategy, ``trials`` times each.
@@ -177,6 +178,8 @@ def evaluate(
             last observation.
         judge: the S^text judge (default ``LexicalJudge``).
         header: extra reproducibility facts to record (dataset, QA file, ...).
+        activity_spans: the simulator's activity id → (start, end) ns, to map event facts to
+            graph events (``eggraph.eval.qa.activity_spans``).
         on_question: called after each answered or skipped question (progress bars).
     """
     if trials < 1:
@@ -187,7 +190,7 @@ def evaluate(
     text_judge = judge or LexicalJudge()
     default_now = now if now is not None else (graph.last_observation() or 0)
     full_chars = len(json_text(view_to_reference_dict(graph.view())))
-    needed_of = [evidence_nodes(r.facts, graph) for r in records]
+    needed_of = [evidence_nodes(r.facts, graph, activity_spans) for r in records]
     rows: list[QuestionResult] = []
     skipped: dict[str, int] = {}
     for strategy in chosen:
@@ -256,7 +259,6 @@ def _ask(
         question=record.question,
         judge=judge,
         timezone=graph.timezone,
-        answerable=record.answerable,
     )
     context = json_text(shown.context)
     return QuestionResult(
