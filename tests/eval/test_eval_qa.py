@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 
 from eggraph.errors import EggError
-from eggraph.eval.qa import load_qa, modality_counts
+from eggraph.eval.qa import activity_spans, load_qa, modality_counts
 from eggraph.reason.base import Modality
 
 CSV = """query|modality|answer
@@ -137,3 +137,17 @@ def test_missing_empty_and_undecodable_files_are_one_line_errors(tmp_path: Path)
     with pytest.raises(EggError) as caught:
         load_qa(bad)
     assert caught.value.field == "line 2"
+
+
+def test_activity_spans_come_from_the_simulator_s_observed_activities(tmp_path: Path) -> None:
+    from eggraph.sim import load_truth, simulate
+
+    simulate(tmp_path / "sim", seed=5, days=1, render=False, progress=False, questions=4)
+    spans = activity_spans(tmp_path / "sim" / "truth.json")
+    truth = load_truth(tmp_path / "sim")
+    observed = [a for a in truth.activities if a.observed]
+    assert observed
+    assert spans == {a.id: (a.start, a.end) for a in observed}
+    records = load_qa(tmp_path / "sim" / "questions.jsonl")
+    assert len(records) == 4
+    assert all(r.seed == 5 for r in records)

@@ -189,3 +189,15 @@ def test_unanswerable_questions_are_counted_apart_and_left_out_of_the_failure_an
     lines = (tmp_path / "questions.jsonl").read_text(encoding="utf-8").splitlines()
     last = json.loads(lines[-1])
     assert (last["index"], last["answerable"], last["failure"]) == (8, False, "pruning")
+
+
+def test_event_facts_map_to_graph_events_through_the_activity_spans() -> None:
+    graph = tiny_scene()
+    spans = {7: (at("2025-07-12 10:00:00"), at("2025-07-12 10:12:00"))}
+    facts = [
+        {"kind": "event", "id": 7},
+        {"kind": "event", "id": 8},
+        {"kind": "object", "name": "kettle_0"},
+    ]
+    assert evidence_nodes(facts, graph, spans) == {11, 4}
+    assert evidence_nodes(facts, graph) == {4}

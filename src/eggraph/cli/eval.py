@@ -40,6 +40,11 @@ def register(app: typer.Typer) -> None:
             "the scene timezone (default: the last observation).",
         ),
         timezone: str = typer.Option("UTC", help="Timezone of a reference file's wall times."),
+        model: str | None = typer.Option(None, "--model", help="LLM model (llm/agent, judge)."),
+        base_url: str | None = typer.Option(
+            None, "--base-url", help="OpenAI-compatible endpoint of the LLM."
+        ),
+        no_cache: bool = typer.Option(False, "--no-cache", help="Send every LLM request anew."),
         out: Path = typer.Option(Path("results"), "--out", "-o", help="Output folder."),
     ) -> None:
         """Evaluate strategies on a QA set: per-question JSONL, summary, plots, failure analysis."""
@@ -48,13 +53,17 @@ def register(app: typer.Typer) -> None:
 
         from eggraph.cli.common import fail_on_egg_error
         from eggraph.clock import coerce_time
-        from eggraph.eval.metrics import get_judge
+        from eggraph.eval.metrics import JUDGES, get_judge
         from eggraph.eval.qa import activity_spans, load_qa
         from eggraph.eval.report import print_summary, write_reports
-        from eggraph.eval.runner import DEFAULT_STRATEGIES, evaluate, get_reasoner
+        from eggraph.eval.runner import DEFAULT_STRATEGIES, REASONERS, evaluate, get_reasoner
         from eggraph.eval.strategies import get_strategy
 
         console = Console()
+        if reasoner not in REASONERS or judge not in JUDGES:
+            from eggraph.reason.llm.plugins import LLMSettings, register
+
+            register(LLMSettings(model=model, base_url=base_url, no_cache=no_cache))
         with fail_on_egg_error():
             chosen = [get_strategy(name) for name in (strategy or DEFAULT_STRATEGIES)]
             text_judge = get_judge(judge)

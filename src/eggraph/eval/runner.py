@@ -49,16 +49,15 @@ class Reasoner:
 
 def _offline() -> Reasoner:
     """The offline reasoner: planner and answerer sharing one engine (one reading per question)."""
-    from eggraph.reason.offline.answerer import OfflineAnswerer
-    from eggraph.reason.offline.engine import OfflineEngine
-    from eggraph.reason.offline.planner import OfflinePlanner
+    from eggraph.reason.offline import OfflineAnswerer, OfflineEngine, OfflinePlanner
 
     engine = OfflineEngine()
     return Reasoner("offline", OfflinePlanner(engine), OfflineAnswerer(engine))
 
 
 REASONERS: dict[str, Callable[[], Reasoner]] = {"offline": _offline}
-"""Reasoner factories by name, for ``--reasoner`` (the LLM reasoner registers itself here)."""
+"""Reasoner factories by name, for ``--reasoner``; ``eggraph.reason.llm.plugins`` adds ``llm`` and
+``agent``."""
 
 
 def get_reasoner(name: str) -> Reasoner:
