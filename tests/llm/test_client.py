@@ -204,3 +204,16 @@ def test_config_errors_name_the_file_and_the_setting(tmp_path: Path) -> None:
 def test_openai_without_a_key_is_a_clear_error() -> None:
     with pytest.raises(ReasonerError, match="OPENAI_API_KEY"):
         LLMClient(LLMConfig(api_key=None, base_url=None))
+
+
+def test_a_dead_endpoint_fails_fast_after_one_exhausted_call(tmp_path: Path) -> None:
+    with FakeChatServer([reply("cached")]) as server:
+        client, _ = client_for(server, cache_dir=tmp_path, retries=1, backoff_s=0.0)
+        client.chat(HELLO)
+        server.push(error(503), error(503))
+        with pytest.raises(LLMError, match="gave up after 2 attempts"):
+            client.chat([{"role": "user", "content": "new"}])
+        with pytest.raises(LLMError, match="not asking again for 60 s"):
+            client.chat([{"role": "user", "content": "newer"}])
+        assert client.chat(HELLO).content == "cached"  # the cache still answers
+    assert len(server.requests) == 3

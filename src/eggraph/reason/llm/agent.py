@@ -6,7 +6,8 @@ graph as tools instead of one serialized block:
 
 - the five pruning operators of §IV-B on a working view (``select_time`` F^T, ``select_rooms``
   F^L, ``select_objects`` F^O, ``select_events`` F^E, ``expand_history`` F^H), plus ``show_view``
-  (the working view as compact text) and ``reset_view``;
+  (the working view as compact text) and ``reset_view`` (back to the whole graph); the view
+  starts as the G_Q of the reasoner's planner (the offline one for ``--reasoner agent``);
 - ``search_objects`` and ``search_events`` (words in names, classes, captions, summaries, roles;
   events also by time window and room);
 - ``object_history`` (an object's events with its roles, positions and rooms over time) and
@@ -111,8 +112,12 @@ class HistoryArgs(_Args):
     objects: list[int] = Field(description="object ids in the working view")
 
 
-class NoArgs(_Args):
-    """No arguments."""
+class ShowArgs(_Args):
+    """Show the working view: its rooms, objects, events and roles as compact text."""
+
+
+class ResetArgs(_Args):
+    """Make the working view the whole graph again."""
 
 
 class SearchObjectsArgs(_Args):
@@ -165,7 +170,6 @@ class GraphTools:
 
     def __init__(self, graph: EventGroundingGraph, view: View) -> None:
         self.graph = graph
-        self.start_view = view
         self.view = view
         self.handlers: dict[str, tuple[type[_Args], Callable[[Any], str]]] = {
             "select_time": (TimeArgs, self.select_time),
@@ -173,8 +177,8 @@ class GraphTools:
             "select_objects": (ObjectsArgs, self.select_objects),
             "select_events": (EventsArgs, self.select_events),
             "expand_history": (HistoryArgs, self.expand_history),
-            "show_view": (NoArgs, self.show_view),
-            "reset_view": (NoArgs, self.reset_view),
+            "show_view": (ShowArgs, self.show_view),
+            "reset_view": (ResetArgs, self.reset_view),
             "search_objects": (SearchObjectsArgs, self.search_objects),
             "search_events": (SearchEventsArgs, self.search_events),
             "object_history": (ObjectArgs, self.object_history),
@@ -257,11 +261,11 @@ class GraphTools:
         self.view = history_expand(self.graph, self.view, args.objects)
         return self._summary()
 
-    def show_view(self, args: NoArgs) -> str:
+    def show_view(self, args: ShowArgs) -> str:
         return _cut(view_to_compact(self.view, histories=False).splitlines())
 
-    def reset_view(self, args: NoArgs) -> str:
-        self.view = self.start_view
+    def reset_view(self, args: ResetArgs) -> str:
+        self.view = self.graph.view()
         return self._summary()
 
     # -- search and lookup -----------------------------------------------------------------
@@ -399,8 +403,9 @@ class AgentAnswerer:
         )
         user = (
             f"{now_line(graph, now)}\n{span_line(graph)}\nRooms: {rooms or '(none)'}.\n"
-            f"The working view starts with {len(tools.view.object_ids)} objects and "
-            f"{len(tools.view.events)} events.\n{question_line(question)}\n"
+            f"The working view starts as a first pruning for this question: "
+            f"{len(tools.view.object_ids)} objects, {len(tools.view.events)} events "
+            f"(reset_view widens it to the whole graph).\n{question_line(question)}\n"
             f"Answer form: {ANSWER_FORMS[modality]}."
         )
         messages: list[Message] = [

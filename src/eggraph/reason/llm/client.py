@@ -10,6 +10,9 @@ one place that talks to the server, so that every call gets the same treatment:
   ours to report);
 - token accounting from each response's ``usage`` (prompt, completion, reasoning tokens);
 - the persistent response cache (``cache.py``), so reruns are reproducible and free;
+- after a call that failed every retry, calls fail at once for ``cooldown_s`` (cached replies
+  are still served), so an evaluation against a dead server does not wait out every timeout of
+  every step of every question;
 - local endpoints (127.0.0.1, localhost) are reached directly, never through ``HTTP_PROXY``
   (the SDK otherwise sends them to the proxy), and need no key.
 
@@ -25,7 +28,6 @@ import threading
 import time
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field, fields
-from pathlib import Path
 from typing import Any
 
 from eggraph.errors import ReasonerError
@@ -252,6 +254,8 @@ class LLMClient:
         self._lock = threading.Lock()
         self.usage = Usage()
         self.structured_mode = config.structured
+        self._down_until = 0.0
+        self._down_reason = ""
         self.cache = ResponseCache(config.cache_dir) if config.cache_dir is not None else None
         key = config.api_key
         if key is None:
@@ -322,7 +326,18 @@ class LLMClient:
                 if result is not None:
                     self.add_usage(result.usage)
                     return result
-        response, retries = self._send(body)
+        if time.monotonic() < self._down_until:
+            msg = f"{self._down_reason}; not asking again for {self.config.cooldown_s:g} s"
+            raise LLMError(msg, attempts=0)
+        try:
+            response, retries = self._send(body)
+        except RequestRejectedError:
+            raise
+        except LLMError as err:
+            # the endpoint failed every retry: later calls fail at once instead of waiting again
+            self._down_until = time.monotonic() + self.config.cooldown_s
+            self._down_reason = err.message
+            raise
         result = parse_response(response, cached=False)
         usage = result.usage + Usage(retries=retries)
         result = ChatResult(
@@ -393,24 +408,3 @@ class LLMClient:
         else:
             msg = f"{where} rejected the request (HTTP {status}): {detail}"
         return RequestRejectedError(msg, status=status, detail=detail, attempts=attempts)
-
-
-def client_from_settings(
-    *,
-    model: str | None = None,
-    base_url: str | None = None,
-    no_cache: bool = False,
-    cache_dir: Path | None = None,
-    structured: str | None = None,
-) -> LLMClient:
-    """Return a client from CLI-style settings, resolved against the environment and config file."""
-    from eggraph.reason.llm.config import resolve_config
-
-    config = resolve_config(
-        model=model,
-        base_url=base_url,
-        no_cache=no_cache,
-        cache_dir=cache_dir,
-        structured=structured,
-    )
-    return LLMClient(config)

@@ -75,6 +75,7 @@ class LLMConfig:
             refuse any other value).
         seed: sampling seed sent to servers that honour it, None for none.
         backoff_s: the first retry's delay (s); it doubles each retry, capped at 30 s.
+        cooldown_s: after a call failed every retry, how long (s) later calls fail at once.
     """
 
     model: str = DEFAULT_MODEL
@@ -87,6 +88,7 @@ class LLMConfig:
     temperature: float | None = None
     seed: int | None = None
     backoff_s: float = 1.0
+    cooldown_s: float = 60.0
 
     @property
     def is_local(self) -> bool:
