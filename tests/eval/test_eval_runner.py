@@ -221,3 +221,9 @@ def test_bad_arguments_are_one_line_errors() -> None:
         _run("egg", trials=0)
     with pytest.raises(EggError, match="no strategy"):
         _run()
+    with pytest.raises(EggError, match="named twice"):
+        _run("egg", "egg")
+    late = replace(RECORDS[0], now="at noon", line=9)
+    with pytest.raises(EggError) as caught:
+        evaluate(tiny_scene(), [late], REASONER, strategies=["egg"])
+    assert caught.value.field == "line 9: now"

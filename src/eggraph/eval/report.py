@@ -23,7 +23,7 @@ import json
 import statistics
 import tempfile
 from collections.abc import Iterable, Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -169,20 +169,7 @@ class StrategySummary:
 
     def to_json(self) -> dict[str, Any]:
         """Return the JSON-ready summary."""
-        return {
-            "strategy": self.strategy,
-            "questions": self.questions,
-            "unanswerable": self.unanswerable,
-            "skipped": self.skipped,
-            "trials": self.trials,
-            "metrics": self.metrics,
-            "spread": self.spread,
-            "tokens": self.tokens,
-            "context_chars": self.context_chars,
-            "compression": self.compression,
-            "latency_s": self.latency_s,
-            "failures": self.failures,
-        }
+        return asdict(self)
 
 
 def summarize_evaluation(evaluation: Evaluation) -> list[StrategySummary]:

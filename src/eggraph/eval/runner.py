@@ -18,7 +18,7 @@ from __future__ import annotations
 import platform
 import time
 from collections.abc import Callable, Iterable, Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import asdict, dataclass, field
 from importlib import metadata
 from typing import Any
 
@@ -106,40 +106,8 @@ class QuestionResult:
     usage: dict[str, int] = field(default_factory=dict)
 
     def to_json(self) -> dict[str, Any]:
-        """Return the JSON-ready record (tuples as lists, the modality by name)."""
-        return {
-            "strategy": self.strategy,
-            "reasoner": self.reasoner,
-            "trial": self.trial,
-            "index": self.index,
-            "question": self.question,
-            "modality": self.modality.value,
-            "intent": self.intent,
-            "answerable": self.answerable,
-            "now": self.now,
-            "gold": _plain(self.gold),
-            "answer": _plain(self.answer),
-            "confidence": self.confidence,
-            "explanation": self.explanation,
-            "evidence": list(self.evidence),
-            "score": self.score,
-            "unknown": self.unknown,
-            "parsed": self.parsed,
-            "failure": self.failure,
-            "needed": list(self.needed),
-            "missing": list(self.missing),
-            "context_chars": self.context_chars,
-            "compression": self.compression,
-            "tokens": self.tokens,
-            "latency_s": self.latency_s,
-            "usage": dict(self.usage),
-        }
-
-
-def _plain(value: Any) -> Any:
-    if isinstance(value, (list, tuple)):
-        return [_plain(v) for v in value]
-    return value
+        """Return the JSON-ready record (the modality by name; tuples serialize as lists)."""
+        return {**asdict(self), "modality": self.modality.value}
 
 
 @dataclass
@@ -186,20 +154,23 @@ def evaluate(
     chosen = [get_strategy(s) if isinstance(s, str) else s for s in strategies]
     if not chosen:
         raise EggError("no strategy to evaluate", field="--strategy")
+    names = [s.name for s in chosen]
+    if len(set(names)) != len(names):
+        raise EggError(f"a strategy is named twice in {names}", field="--strategy")
     text_judge = judge or LexicalJudge()
     default_now = now if now is not None else (graph.last_observation() or 0)
     full_chars = len(json_text(view_to_reference_dict(graph.view())))
     needed_of = [evidence_nodes(r.facts, graph, activity_spans) for r in records]
+    asked_at = [_when(r, graph, default_now) for r in records]
     rows: list[QuestionResult] = []
     skipped: dict[str, int] = {}
     for strategy in chosen:
         skipped[strategy.name] = 0
         for trial in range(trials):
-            for record, needed in zip(records, needed_of, strict=True):
+            for record, needed, when in zip(records, needed_of, asked_at, strict=True):
                 if record.modality in strategy.skips:
                     skipped[strategy.name] += 1
                 else:
-                    asked_at = _when(record, graph, default_now)
                     rows.append(
                         _ask(
                             graph,
@@ -207,7 +178,7 @@ def evaluate(
                             strategy,
                             reasoner,
                             trial,
-                            asked_at,
+                            when,
                             text_judge,
                             full_chars,
                             needed,
@@ -219,7 +190,7 @@ def evaluate(
         graph,
         records,
         reasoner=reasoner.name,
-        strategies=[s.name for s in chosen],
+        strategies=names,
         trials=trials,
         now=default_now,
         judge=text_judge.name,
