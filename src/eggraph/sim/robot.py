@@ -1,0 +1,135 @@
+"""Where the robot stands to watch an activity, and how its camera moves during the event.
+
+The robot parks 1.4–3 m from the activity, off the person's back, inside the room and clear of the
+furniture that stands on the floor, and points its camera at the middle of what happens. During
+an event it holds still except for small turns of the base (a few tenths of a degree per frame).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Sequence
+
+from eggraph.sim.body import Pose2
+from eggraph.sim.camera import CameraSpec, RobotPose
+from eggraph.sim.dice import Dice
+from eggraph.sim.world import Box, Rect, World
+
+Vec3 = tuple[float, float, float]
+
+ROBOT_RADIUS_M = 0.3
+_OFFSETS_DEG = (55, -55, 80, -80, 35, -35, 110, -110, 0, 145, -145, 180)
+_RADII_M = (2.1, 2.6, 1.7, 3.0, 1.4)
+
+
+class RobotPlanner:
+    """Chooses observation poses in one world (floor obstacles cached per room)."""
+
+    def __init__(self, world: World, camera: CameraSpec) -> None:
+        self.world = world
+        self.camera = camera
+        self._obstacles: dict[str, list[Rect]] = {}
+
+    def obstacles(self, room: str) -> list[Rect]:
+        """Return the floor footprints (grown by the robot's radius) of the room's fixtures."""
+        if room not in self._obstacles:
+            rects: list[Rect] = []
+            for fixture in self.world.fixtures_in(room):
+                for part in fixture.parts:
+                    shape = part.shape
+                    if isinstance(shape, Box):
+                        if shape.lo[2] > 0.6:
+                            continue
+                        rect = (shape.lo[0], shape.lo[1], shape.hi[0], shape.hi[1])
+                    else:
+                        if shape.z0 > 0.6:
+                            continue
+                        r = shape.radius
+                        rect = (shape.cx - r, shape.cy - r, shape.cx + r, shape.cy + r)
+                    g = ROBOT_RADIUS_M
+                    rects.append((rect[0] - g, rect[1] - g, rect[2] + g, rect[3] + g))
+            self._obstacles[room] = rects
+        return self._obstacles[room]
+
+    def candidates(self, room_name: str, focus: Vec3, person: Sequence[Pose2]) -> list[RobotPose]:
+        """Return the free poses around ``focus``, best-guess first (deterministic order)."""
+        room = self.world.rooms[room_name]
+        fx, fy, _fz = focus
+        px, py, pyaw = person[0]
+        back = (
+            math.atan2(py - fy, px - fx) if math.hypot(py - fy, px - fx) > 0.05 else pyaw + math.pi
+        )
+        poses: list[RobotPose] = []
+        obstacles = self.obstacles(room_name)
+        for radius in _RADII_M:
+            for offset in _OFFSETS_DEG:
+                angle = back + math.radians(offset)
+                x, y = fx + radius * math.cos(angle), fy + radius * math.sin(angle)
+                if not room.contains(x, y, ROBOT_RADIUS_M + 0.1):
+                    continue
+                if any(a <= x <= c and b <= y <= d for a, b, c, d in obstacles):
+                    continue
+                if any(math.hypot(x - q[0], y - q[1]) < 0.6 for q in person):
+                    continue
+                poses.append(self.looking_at(x, y, focus))
+        if not poses:
+            cx, cy, _ = room.centre
+            poses.append(self.looking_at(cx, cy, focus))
+        return poses
+
+    def looking_at(self, x: float, y: float, focus: Vec3) -> RobotPose:
+        """Return the pose at (x, y) whose camera looks at ``focus``."""
+        fx, fy, fz = focus
+        yaw = math.atan2(fy - y, fx - x)
+        distance = math.hypot(fx - x, fy - y)
+        pitch = math.atan2(
+            self.camera.mount_height_m - fz, max(distance - self.camera.mount_forward_m, 0.1)
+        )
+        return RobotPose(
+            round(x, 4), round(y, 4), round(yaw, 5), round(min(max(pitch, -0.2), 0.75), 5)
+        )
+
+    def choose(
+        self,
+        candidates: list[RobotPose],
+        score: Callable[[RobotPose], float] | None = None,
+        perfect: float = math.inf,
+        limit: int = 12,
+    ) -> RobotPose:
+        """Return the first candidate, or the best-scoring of the first ``limit`` (ties: earlier).
+
+        Scoring stops at the first candidate that reaches ``perfect``.
+        """
+        if score is None:
+            return candidates[0]
+        best, best_score = candidates[0], -math.inf
+        for pose in candidates[:limit]:
+            value = score(pose)
+            if value > best_score:
+                best, best_score = pose, value
+            if value >= perfect:
+                break
+        return best
+
+
+def frame_poses(pose: RobotPose, count: int, dice: Dice) -> list[RobotPose]:
+    """Return the robot pose at each of ``count`` frames: small base turns around ``pose``."""
+    return [
+        RobotPose(
+            pose.x,
+            pose.y,
+            round(pose.yaw + (0.0 if k == 0 else dice.uniform(-0.01, 0.01)), 5),
+            pose.pitch,
+        )
+        for k in range(count)
+    ]
+
+
+def focus_of(points: Sequence[Vec3]) -> Vec3:
+    """Return the mean of ``points`` (what the camera centres on)."""
+    n = len(points)
+    return (
+        sum(p[0] for p in points) / n,
+        sum(p[1] for p in points) / n,
+        sum(p[2] for p in points) / n,
+    )
