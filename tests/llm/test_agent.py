@@ -1,4 +1,4 @@
-"""The tool-calling agent: tool specs and results on the wire, the step limit, the tools themselves."""
+"""The tool-calling agent: tool specs and results on the wire, the step limit, the tools."""
 
 from __future__ import annotations
 
@@ -9,7 +9,15 @@ from eggraph.reason.base import Modality
 from eggraph.reason.llm.agent import AgentAnswerer, GraphTools
 from eggraph.reason.llm.client import LLMClient
 from eggraph.reason.llm.config import LLMConfig
-from tests.llm.fake_server import FakeChatServer, by_schema, error, reply, reply_json
+from tests.llm.fake_server import (
+    FakeChatServer,
+    Responder,
+    Step,
+    by_schema,
+    error,
+    reply,
+    reply_json,
+)
 from tests.llm.scene import at, coffee_scene
 
 NOW = at("2025-07-29 12:00:00")
@@ -106,7 +114,7 @@ def test_bad_tool_calls_come_back_as_errors_the_model_can_fix() -> None:
 
 def test_a_server_without_tools_gets_the_plain_answerer() -> None:
     graph = coffee_scene()
-    script = [
+    script: list[Step | Responder] = [
         error(400, "tools are not supported by this model"),
         by_schema({"answer_text": FINAL}),
     ]

@@ -1,4 +1,4 @@
-"""The chat client against a scripted local server: wire format, retries, timeouts, cache, config."""
+"""The chat client against a scripted server: wire format, retries, timeouts, cache, config."""
 
 from __future__ import annotations
 

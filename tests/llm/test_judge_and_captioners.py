@@ -5,6 +5,7 @@ from __future__ import annotations
 import base64
 import json
 from pathlib import Path
+from typing import Any
 
 import cv2
 import numpy as np
@@ -30,7 +31,7 @@ def make_client(server: FakeChatServer) -> LLMClient:
     return LLMClient(LLMConfig(model="vision-model", base_url=server.base_url, retries=0))
 
 
-def images_of(body: dict) -> list[np.ndarray]:
+def images_of(body: dict) -> list[Any]:
     """Decode the data-URL images of a request's user message."""
     parts = next(m["content"] for m in body["messages"] if m["role"] == "user")
     found = []
@@ -153,7 +154,8 @@ def test_unguided_event_captioner_does_not_name_the_objects(tmp_path: Path) -> N
 
 def test_event_frames_are_sampled_from_the_clip_without_keyframes(tmp_path: Path) -> None:
     clip = tmp_path / "clip.avi"
-    writer = cv2.VideoWriter(str(clip), cv2.VideoWriter_fourcc(*"MJPG"), 10, (64, 48))
+    fourcc = cv2.VideoWriter.fourcc(*"MJPG")
+    writer = cv2.VideoWriter(str(clip), fourcc, 10, (64, 48))
     for i in range(30):
         writer.write(np.full((48, 64, 3), i * 8, np.uint8))
     writer.release()

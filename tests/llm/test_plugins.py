@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Iterator
+from typing import Any
 
 import pytest
 
@@ -27,7 +28,12 @@ from tests.llm.scene import coffee_scene
 @pytest.fixture(autouse=True)
 def _restore_registries() -> Iterator[None]:
     """Leave the process-wide registries as other tests expect them."""
-    tables = [memory.REASONERS, runner.REASONERS, metrics.JUDGES, captioning._REGISTRY]
+    tables: list[dict[str, Any]] = [
+        memory.REASONERS,
+        runner.REASONERS,
+        metrics.JUDGES,
+        captioning._REGISTRY,
+    ]
     saved = [dict(t) for t in tables]
     yield
     for table, before in zip(tables, saved, strict=True):

@@ -127,7 +127,7 @@ class SearchObjectsArgs(_Args):
 
 
 class SearchEventsArgs(_Args):
-    """Find events whose summary or roles share words with the query (best first), by time and room."""
+    """Find events whose summary or roles share words with the query, best first."""
 
     query: str = Field(description="a few words, e.g. 'make coffee'; '' for every event")
     start: str | None = Field(description="'YYYY-MM-DD HH:MM:SS' or null")
@@ -316,7 +316,7 @@ class GraphTools:
         events = sorted(roles, key=lambda i: self.graph.events[i].start)
         lines += [self._event_line(i, roles[i]) for i in events]
         lines += [
-            f"position {format_wall(p.t, tz)}: {p.position[0]:.3f} {p.position[1]:.3f} {p.position[2]:.3f}"
+            f"position {format_wall(p.t, tz)}: " + " ".join(f"{v:.3f}" for v in p.position)
             for p in obj.positions
         ]
         return _cut(lines)

@@ -202,7 +202,8 @@ class VLMEventCaptioner:
         frames = event_frames(request, self.max_frames)
         if not frames:
             return fallback
-        text = f"Room: {token(request.room.replace('_', ' '))}. {len(frames)} frames follow, in time order."
+        room = token(request.room.replace("_", " "))
+        text = f"Room: {room}. {len(frames)} frames follow, in time order."
         if self.guided and request.objects:
             listed = "; ".join(
                 f"{token(o.name)} ({token(o.object_class.replace('_', ' '))})"

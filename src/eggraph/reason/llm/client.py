@@ -167,7 +167,7 @@ def _text_of(content: Any) -> str | None:
 
 
 def parse_response(response: Mapping[str, Any], *, cached: bool) -> ChatResult:
-    """Return the ``ChatResult`` of a chat-completion JSON object; raise ``LLMError`` if it is none."""
+    """Return the ``ChatResult`` of a chat-completion object; raise ``LLMError`` if it is none."""
     if isinstance(response.get("error"), dict):
         raise LLMError(
             f"server reported an error: {response['error'].get('message', response['error'])}"
@@ -368,7 +368,7 @@ class LLMClient:
                 try:
                     data = raw.http_response.json()
                 except ValueError as err:
-                    msg = f"{where} sent a reply that is not JSON; is the base URL an OpenAI-compatible /v1?"
+                    msg = f"{where} sent a reply that is not JSON; is it an OpenAI-compatible /v1?"
                     raise LLMError(msg, attempts=attempt + 1) from err
                 if not isinstance(data, dict):
                     raise LLMError(

@@ -78,7 +78,10 @@ class LLMJudge:
         if not answer.strip():
             self.last_reason = "empty answer"
             return 0.0
-        user = f"Question: {quote(question)}\nReference answer: {quote(gold)}\nCandidate answer: {quote(answer)}"
+        user = (
+            f"Question: {quote(question)}\nReference answer: {quote(gold)}\n"
+            f"Candidate answer: {quote(answer)}"
+        )
         messages = [{"role": "system", "content": JUDGE_SYSTEM}, {"role": "user", "content": user}]
         try:
             reply = ask_structured(self.client, messages, JudgeReply, name="judge").value

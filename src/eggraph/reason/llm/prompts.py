@@ -152,7 +152,7 @@ def candidate_lines(view: View, *, max_events: int | None = None) -> tuple[str, 
 def stage2_messages(
     question: str, graph: EventGroundingGraph, candidates: str, narrowed: str, now: int
 ) -> list[dict[str, str]]:
-    """Return stage 2's messages: what stage 1 chose (``narrowed``), the candidates, the question."""
+    """Return stage 2's messages: stage 1's choice (``narrowed``), the candidates, the question."""
     user = (
         f"{now_line(graph, now)}\nNarrowed to: {narrowed}.\n<graph>\n{candidates}\n</graph>\n"
         f"{question_line(question)}"
@@ -165,7 +165,8 @@ def answer_messages(
 ) -> list[dict[str, str]]:
     """Return phase 3's messages: the serialized G_Q, the time, the question, the answer form."""
     user = (
-        f"{now_line(graph, now)}\n<graph>\n{graph_text.rstrip()}\n</graph>\n{question_line(question)}\n"
+        f"{now_line(graph, now)}\n<graph>\n{graph_text.rstrip()}\n</graph>\n"
+        f"{question_line(question)}\n"
         f"Answer form: {ANSWER_FORMS[modality]}."
     )
     return [{"role": "system", "content": ANSWER_SYSTEM}, {"role": "user", "content": user}]

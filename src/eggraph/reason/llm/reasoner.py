@@ -43,7 +43,7 @@ def fell_back(client: LLMClient, step: str, err: EggError) -> None:
 
 
 class UsageMeter:
-    """Reports a client's usage since the previous reading: one question's planner and answer calls."""
+    """A client's usage since the previous reading: one question's planner and answer calls."""
 
     def __init__(self, client: LLMClient) -> None:
         self.client = client

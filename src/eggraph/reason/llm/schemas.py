@@ -63,7 +63,8 @@ class Stage1Reply(_Reply):
         description="one or two sentences: which time and which places the question is about"
     )
     time_window: WindowReply | None = Field(
-        description="the time interval the question is about; null when it names no time or asks about the whole history"
+        description="the time interval the question is about; null when it names no time or "
+        "asks about the whole history"
     )
     rooms: list[int] | None = Field(
         description="ids of the rooms the question restricts itself to; null when it names no place"
@@ -77,7 +78,8 @@ class Stage2Reply(_Reply):
         description="one or two sentences: which objects and activities the question refers to"
     )
     objects: list[int] = Field(
-        description="ids of every candidate object the question could refer to or needs the history of; [] if none"
+        description="ids of every candidate object the question could refer to or needs the "
+        "history of; [] if none"
     )
     events: list[int] = Field(
         description="ids of the candidate events whose activity the question refers to; [] if none"
@@ -86,7 +88,8 @@ class Stage2Reply(_Reply):
 
 class AnswerReply(_Reply):
     explanation: str = Field(
-        description="one or two sentences justifying the answer from the graph, citing node ids, e.g. 'event 12 shows ...'"
+        description="one or two sentences justifying the answer from the graph, citing node ids, "
+        "e.g. 'event 12 shows ...'"
     )
     evidence: list[int] = Field(
         description="ids of the graph nodes (objects, events, rooms) the answer rests on"
@@ -104,7 +107,8 @@ class TextAnswer(AnswerReply):
     """A short natural-language answer (a phrase or one sentence)."""
 
     answer: str = Field(
-        description="the answer in a few words or one sentence; 'unknown' if the graph does not tell"
+        description="the answer in a few words or one sentence; 'unknown' if the graph does not "
+        "tell"
     )
 
     def value(self) -> Any:
@@ -125,7 +129,8 @@ class NodeAnswer(AnswerReply):
     """The objects that answer the question."""
 
     answer: list[str] = Field(
-        description="names of the objects exactly as written in the graph (e.g. 'red_mug_0'); [] if none"
+        description="names of the objects exactly as written in the graph (e.g. 'red_mug_0'); "
+        "[] if none"
     )
 
     def value(self) -> Any:

@@ -109,7 +109,7 @@ def _errors(err: ValidationError) -> str:
 
 
 def parse_reply(text: str | None, model: type[T], *, finish_reason: str | None = None) -> T:
-    """Return the first object in ``text`` that validates as ``model``; raise ``ReplyInvalidError``."""
+    """Return the first object in ``text`` valid as ``model``; raise ``ReplyInvalidError``."""
     candidates = json_candidates(text or "")
     first_error: ValidationError | None = None
     for candidate in candidates:
