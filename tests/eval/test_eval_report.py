@@ -84,6 +84,7 @@ def test_summaries_average_metrics_over_trials_and_report_their_spread() -> None
     assert summary.questions == 1
     assert summary.trials == 2
     assert summary.failures == {"pruning": 0, "reasoning": 0, "parse": 0, "unclassified": 1}
+    assert summary.reported_tokens is None
 
 
 @pytest.fixture(scope="module")
@@ -201,3 +202,26 @@ def test_event_facts_map_to_graph_events_through_the_activity_spans() -> None:
     ]
     assert evidence_nodes(facts, graph, spans) == {11, 4}
     assert evidence_nodes(facts, graph) == {4}
+
+
+@dataclass
+class Metered:
+    """An answerer that reports the prompt tokens its (imaginary) model calls used."""
+
+    def answer(self, question: str, modality: Modality, view: View, now: int) -> Answer:
+        return Answer("office", modality, 1.0, usage={"prompt_tokens": 1200, "calls": 2})
+
+
+def test_prompt_tokens_an_llm_reports_are_summarized_beside_the_counted_ones() -> None:
+    record = QARecord(0, "Where?", Modality.TEXT, "office")
+    reasoner = Reasoner(
+        "metered", TablePlanner(default=Selection(events=frozenset({11}))), Metered()
+    )
+    evaluation = evaluate(tiny_scene(), [record], reasoner, strategies=["egg", "caption-memory"])
+    egg, captions = summarize_evaluation(evaluation)
+    assert egg.reported_tokens == 1200.0
+    assert captions.reported_tokens is None  # its own answerer calls no model
+    console = Console(record=True, width=120)
+    print_summary([egg, captions], console)
+    assert "LLM tokens" in console.export_text()
+    assert evaluation.rows[0].usage == {"prompt_tokens": 1200, "calls": 2}

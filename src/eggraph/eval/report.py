@@ -150,8 +150,9 @@ class StrategySummary:
     observations cannot answer (kept out of the paper's metrics), ``skipped`` those the strategy
     cannot answer by construction. ``metrics`` are the trial means of each trial's metrics and
     ``spread`` their sample standard deviation (None with one trial); sizes and latency are
-    per-question means over all trials; ``failures`` counts the failed answerable questions by
-    class over all trials.
+    per-question means over all trials — ``tokens`` as counted here (question + JSON shown),
+    ``reported_tokens`` the prompt tokens an LLM reasoner reported for all its calls (None
+    offline); ``failures`` counts the failed answerable questions by class over all trials.
     """
 
     strategy: str
@@ -162,6 +163,7 @@ class StrategySummary:
     metrics: dict[str, float | None]
     spread: dict[str, float | None]
     tokens: float
+    reported_tokens: float | None
     context_chars: float
     compression: float
     latency_s: float
@@ -184,6 +186,7 @@ def summarize_evaluation(evaluation: Evaluation) -> list[StrategySummary]:
         failures = {
             kind: sum(r.failure == kind for r in mine if r.answerable) for kind in FAILURE_KINDS
         }
+        reported = [r.usage["prompt_tokens"] for r in mine if "prompt_tokens" in r.usage]
         summaries.append(
             StrategySummary(
                 strategy=name,
@@ -194,6 +197,7 @@ def summarize_evaluation(evaluation: Evaluation) -> list[StrategySummary]:
                 metrics=metrics,
                 spread=spread,
                 tokens=_mean([r.tokens for r in mine]),
+                reported_tokens=_mean(reported) if reported else None,
                 context_chars=_mean([r.context_chars for r in mine]),
                 compression=_mean([r.compression for r in mine]),
                 latency_s=_mean([r.latency_s for r in mine]),
@@ -226,8 +230,6 @@ def _stdev_or_none(values: Sequence[float | None]) -> float | None:
 
 # -- the table ------------------------------------------------------------------------------------
 
-SIZE_COLUMNS = ("Tokens", "Compression", "Latency (ms)")
-
 
 def shown_metrics(summaries: Sequence[StrategySummary]) -> list[str]:
     """Return the metrics that some strategy has a value for (empty modalities are left out)."""
@@ -237,24 +239,23 @@ def shown_metrics(summaries: Sequence[StrategySummary]) -> list[str]:
 def table_rows(summaries: Sequence[StrategySummary]) -> tuple[list[str], list[list[str]]]:
     """Return the summary table's column names and formatted rows (paper-style, 2 decimals).
 
-    ``n`` counts the answerable questions the metrics are computed over, ``unans.`` the others.
+    ``n`` counts the answerable questions the metrics are computed over, ``unans.`` the others;
+    "LLM tokens" (the prompt tokens an LLM reported) appears when some strategy has them.
     """
     metrics = shown_metrics(summaries)
-    columns = ["Strategy", "n", "unans.", *metrics, *SIZE_COLUMNS]
+    reported = any(s.reported_tokens is not None for s in summaries)
+    columns = ["Strategy", "n", "unans.", *metrics, "Tokens"]
+    columns += ["LLM tokens"] if reported else []
+    columns += ["Compression", "Latency (ms)"]
     rows = []
     for s in summaries:
-        values = [_fmt(s.metrics[m]) for m in metrics]
-        rows.append(
-            [
-                s.strategy,
-                str(s.questions - s.unanswerable),
-                str(s.unanswerable),
-                *values,
-                f"{s.tokens:.0f}",
-                f"{100 * s.compression:.2f} %",
-                f"{1000 * s.latency_s:.1f}",
-            ]
-        )
+        row = [s.strategy, str(s.questions - s.unanswerable), str(s.unanswerable)]
+        row += [_fmt(s.metrics[m]) for m in metrics]
+        row.append(f"{s.tokens:.0f}")
+        if reported:
+            row.append("n/a" if s.reported_tokens is None else f"{s.reported_tokens:.0f}")
+        row += [f"{100 * s.compression:.2f} %", f"{1000 * s.latency_s:.1f}"]
+        rows.append(row)
     return columns, rows
 
 
@@ -296,6 +297,7 @@ def summary_csv(evaluation: Evaluation, summaries: Sequence[StrategySummary]) ->
             "trials",
             *metrics,
             "tokens",
+            "reported_tokens",
             "context_chars",
             "compression",
             "latency_s",
@@ -311,6 +313,7 @@ def summary_csv(evaluation: Evaluation, summaries: Sequence[StrategySummary]) ->
                 s.trials,
                 *("" if s.metrics[m] is None else repr(s.metrics[m]) for m in metrics),
                 repr(s.tokens),
+                "" if s.reported_tokens is None else repr(s.reported_tokens),
                 repr(s.context_chars),
                 repr(s.compression),
                 repr(s.latency_s),
