@@ -20,7 +20,7 @@ from .conftest import NOW, TZ
 
 UNANSWERABLE = object()
 B, T, N = Modality.BINARY, Modality.TEXT, Modality.NODE
-P, I, D, X = Modality.TIME_POINT, Modality.TIME_INTERVAL, Modality.DURATION, Modality.POSITION
+P, IV, D, X = Modality.TIME_POINT, Modality.TIME_INTERVAL, Modality.DURATION, Modality.POSITION
 
 CASES: list[tuple[str, Modality | None, Modality, Any]] = [
     # (question, modality given, modality expected, gold)
@@ -93,13 +93,13 @@ CASES: list[tuple[str, Modality | None, Modality, Any]] = [
     (
         "During what period was I on the phone?",
         None,
-        I,
+        IV,
         ["2025-07-14 16:00:00", "2025-07-14 16:45:00"],
     ),
     (
         "When did I work on the laptop yesterday?",
-        I,
-        I,
+        IV,
+        IV,
         ["2025-07-15 09:15:00", "2025-07-15 10:30:00"],
     ),
     # -- durations -------------------------------------------------------------------------------

@@ -19,7 +19,7 @@ from __future__ import annotations
 import math
 from collections import Counter
 from collections.abc import Iterable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 from eggraph.clock import NS_PER_S, format_wall
@@ -73,13 +73,40 @@ class OfflineAnswerer:
     def answer(self, question: str, modality: Modality, view: View, now: int) -> Answer:
         """Return the answer to ``question`` in ``modality`` over G_Q = ``view`` at ``now`` (ns)."""
         graph = view.graph
-        analysis = self.engine.analysis(graph, question, now)
+        analysis = coerce_focus(self.engine.analysis(graph, question, now), modality)
         index = self.engine.index(graph)
         try:
             result = _Solver(analysis, view, index, now, modality).solve()
         except _UnanswerableError as reason:
             return Answer.unknown(modality, str(reason))
         return _render(result, modality, analysis, graph)
+
+
+_FOCI_OF: dict[Modality, tuple[Focus, ...]] = {
+    Modality.BINARY: (Focus.YESNO,),
+    Modality.NODE: (Focus.OBJECT, Focus.APPEARANCE),
+    Modality.TIME_POINT: (Focus.TIME, Focus.INTERVAL),
+    Modality.TIME_INTERVAL: (Focus.INTERVAL, Focus.TIME),
+    Modality.DURATION: (Focus.DURATION, Focus.SINCE),
+    Modality.POSITION: (Focus.LOCATION, Focus.ROOM),
+}
+
+
+def coerce_focus(a: Analysis, modality: Modality) -> Analysis:
+    """Return the analysis with a focus that can produce ``modality``'s value.
+
+    The requested modality is part of the question ("give the coordinates ..." asked for a
+    position): when the wording suggested another focus, the modality decides.
+    """
+    allowed = _FOCI_OF.get(modality)
+    if allowed is None or a.focus in allowed:
+        return a
+    focus = allowed[0]
+    if modality is Modality.POSITION and (a.target is None or a.target.generic):
+        focus = Focus.ROOM
+    if modality is Modality.DURATION and a.focus is Focus.TIME and "ago" in a.question.lower():
+        focus = Focus.SINCE
+    return replace(a, focus=focus, modality=modality)
 
 
 # -- solving -----------------------------------------------------------------------------------
@@ -212,8 +239,13 @@ class _Solver:
             return events[-1]
         if a.relation == "after":
             return events[0]
+        scores = getattr(self, "scores", {})
+        best = max(scores.get(e.id, 0.0) for e in events)
+        closest = [e for e in events if scores.get(e.id, 0.0) >= best - 1e-9]
+        if len(closest) == 1:
+            return closest[0]
         r.confidence = min(r.confidence, 0.6)
-        return events[-1]
+        return closest[-1]
 
     def why_no_events(self) -> str:
         a = self.a
@@ -243,10 +275,20 @@ class _Solver:
             out |= best_candidates(m)
         return out
 
+    def place_ids(self) -> set[int]:
+        out: set[int] = set()
+        for m in self.a.places:
+            out |= best_candidates(m)
+        return out
+
     def objects_of(self, events: Sequence[EventNode]) -> dict[int, list[int]]:
-        """Return object id → events among ``events``, restricted to the target class."""
+        """Return object id → events among ``events``, restricted to the target class.
+
+        Objects named as places ("on the table") are constraints, not answers; objects named as
+        participants ("what did I use to clean a mug") are part of what was used.
+        """
         a = self.a
-        exclude = self.landmark_ids()
+        exclude = self.place_ids()
         found = role_objects(self.index, [e.id for e in events], a.main, exclude)
         targets = self.target_ids()
         if a.target is not None and not a.target.generic:

@@ -14,7 +14,7 @@ Every match returns the ids of nodes that exist; nothing here can invent a node 
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
 from functools import lru_cache
 from math import log
@@ -30,13 +30,14 @@ from eggraph.reason.offline.lexicon import (
     MATERIAL_FAMILY,
     MATERIALS,
     OBJECT_GROUPS,
+    PARTICLES,
     PATTERNS,
     ROOM_GROUPS,
     SCAFFOLD,
     SIZES,
     STOPWORDS,
 )
-from eggraph.reason.offline.text import lemmas_of, phrase_key
+from eggraph.reason.offline.text import lemmas_of, name_key, phrase_key
 
 EXACT = 1.0
 SYNONYM = 0.85
@@ -50,18 +51,20 @@ def text_lemmas(text: str) -> frozenset[str]:
     return frozenset(lemmas_of(text))
 
 
-def _group_index(groups: Iterable[frozenset[str]]) -> dict[tuple[str, ...], list[int]]:
+def _group_index(
+    groups: Iterable[frozenset[str]], key_of: Callable[[str], tuple[str, ...]] = phrase_key
+) -> dict[tuple[str, ...], list[int]]:
     """Map each member phrase (as a lemma tuple) of each group to the groups that hold it."""
     index: dict[tuple[str, ...], list[int]] = {}
     for gi, group in enumerate(groups):
         for member in group:
-            key = phrase_key(member) or (member,)
+            key = key_of(member) or (member,)
             index.setdefault(key, []).append(gi)
     return index
 
 
-_ROOM_GROUP_OF = _group_index(ROOM_GROUPS)
-_OBJECT_GROUP_OF = _group_index(OBJECT_GROUPS)
+_ROOM_GROUP_OF = _group_index(ROOM_GROUPS, name_key)
+_OBJECT_GROUP_OF = _group_index(OBJECT_GROUPS, name_key)
 _ACTIVITY_GROUP_OF = _group_index(ACTIVITY_GROUPS)
 _ACTIVITY_MEMBERS: tuple[tuple[tuple[str, ...], ...], ...] = tuple(
     tuple(phrase_key(m) or (m,) for m in group) for group in ACTIVITY_GROUPS
@@ -170,7 +173,7 @@ class GraphIndex:
     def _build_rooms(self) -> None:
         exact: dict[tuple[str, ...], dict[int, float]] = {}
         for room in self.graph.rooms.values():
-            key = phrase_key(room.name)
+            key = name_key(room.name)
             stripped = tuple(w for w in key if not w.isdigit())
             for k in {key, stripped}:
                 if k:
@@ -187,23 +190,23 @@ class GraphIndex:
         exact: dict[tuple[str, ...], dict[int, float]] = {}
         weak: dict[tuple[str, ...], dict[int, float]] = {}
         for obj in self.graph.objects.values():
-            class_key = phrase_key(obj.object_class.replace("_", " "))
-            name_key = tuple(
+            class_key = name_key(obj.object_class)
+            named_key = tuple(
                 w
-                for w in phrase_key(obj.name.replace("_", " "))
+                for w in name_key(obj.name)
                 if not w.isdigit()
                 and w not in COLOURS
                 and w not in MATERIALS
                 and w not in PATTERNS
                 and w not in SIZES
             )
-            keys = {class_key, class_key[-1:], name_key, name_key[-1:]}
-            if len(name_key) > 1:
-                keys.add(name_key[-2:])
+            keys = {class_key, class_key[-1:], named_key, named_key[-1:]}
+            if len(named_key) > 1:
+                keys.add(named_key[-2:])
             for key in keys:
                 if key:
                     exact.setdefault(key, {})[obj.id] = (
-                        EXACT if key in (class_key, name_key) else 0.95
+                        EXACT if key in (class_key, named_key) else 0.95
                     )
             attribute_text = " ".join(str(v) for v in obj.attributes.values() if isinstance(v, str))
             words = (
@@ -425,7 +428,7 @@ def _known_elsewhere(
 @lru_cache(maxsize=4096)
 def _is_modifier_word(word: str) -> bool:
     """Return whether a word reads only as an adjective or adverb ("quickly", "carefully")."""
-    if word.endswith("ly") or word in STOPWORDS:
+    if word.endswith("ly") or word in STOPWORDS or word in PARTICLES:
         return True
     readings = getAllLemmas(word)
     return bool(readings) and not ({"NOUN", "VERB", "PROPN"} & readings.keys())

@@ -37,8 +37,9 @@ from eggraph.reason.offline.lexicon import (
     NEGATIONS,
     SCAFFOLD,
     STATE_WORDS,
+    STOPWORDS,
 )
-from eggraph.reason.offline.text import Token, normalize, tokenize
+from eggraph.reason.offline.text import ARTICLES, Token, normalize, tokenize
 from eggraph.reason.offline.timeparse import TimeExpr, parse_time
 
 if TYPE_CHECKING:
@@ -233,13 +234,32 @@ _FOCUS_NOUNS = frozenset(
         "done",
     ]
 )
-_TIME_META = frozenset("start begin end finish stop last take".split())
+_TIME_META = frozenset(["start", "begin", "end", "finish", "stop", "last", "take"])
 """Verbs about an occasion's time, not its content: "when did the call start", "how long did it take"."""
 _TIME_FOCI = frozenset({"time", "interval", "duration", "since"})
 MOTION = frozenset(
-    "arrive come enter reach get go move end land appear bring return stay remain be".split()
+    [
+        "arrive",
+        "come",
+        "enter",
+        "reach",
+        "get",
+        "go",
+        "move",
+        "end",
+        "land",
+        "appear",
+        "bring",
+        "return",
+        "stay",
+        "remain",
+        "be",
+    ]
 )
 """Verbs that, with an object and a room, say only that the object came to be in the room."""
+_HEAD_FILLERS = frozenset(
+    ["exact", "precise", "very", "most", "total", "overall", "whole", "entire", "combined", "approximate", "current", "present", "complete", "full"]
+)
 _PRONOUNS = frozenset(["it", "them", "they", "this", "that", "these", "those", "one", "ones"])
 _DETERMINERS = frozenset(
     [
@@ -279,6 +299,7 @@ class Mention:
     last: int
     rooms: frozenset[int] = frozenset()
     conflicted: bool = False
+    spatial: bool = False  # named after a spatial preposition: "on the table", "from the desk"
 
     @property
     def generic(self) -> bool:
@@ -331,8 +352,13 @@ class Analysis:
 
     @property
     def landmarks(self) -> list[Mention]:
-        """Return the object mentions other than the target (constraints, not answers)."""
+        """Return the object mentions other than the target (constraints on events)."""
         return [m for m in self.main.mentions if m is not self.target and not m.generic]
+
+    @property
+    def places(self) -> list[Mention]:
+        """Return the landmarks named as places ("on the table"): never part of the answer."""
+        return [m for m in self.landmarks if m.spatial]
 
 
 def detect_modality(question: str) -> Modality:
@@ -359,6 +385,10 @@ class Analyzer:
             used[i] = True
         focus_info: dict[str, object] = {}
         focus, default_modality = _detect_focus(body, focus_info, yesno)
+        wh_word = focus_info.get("wh_at")
+        if isinstance(wh_word, int):
+            spoken = [skip + i for i, tok in enumerate(body) if tok.kind != "punct"]
+            focus_info["wh_at"] = spoken[wh_word] if wh_word < len(spoken) else None
         relation, immediate, anchor_range = _find_relation(tokens, used, skip, focus)
         main_idx = [i for i in range(len(tokens)) if not used[i] and not _in(i, anchor_range)]
         drop = _TIME_META if focus.value in _TIME_FOCI else frozenset()
@@ -367,8 +397,18 @@ class Analyzer:
         if anchor_range is not None:
             anchor_idx = [i for i in range(*anchor_range) if not used[i]]
             anchor = self._clause(tokens, anchor_idx, drop)
-            if anchor.empty and not anchor.pronoun:
+            said = {tokens[i].lemma for i in anchor_idx} | {tokens[i].text for i in anchor_idx}
+            seen_only = not (anchor.concepts or anchor.rooms or anchor.light) and bool(
+                _SEEN_WORDS & said
+            )
+            if (anchor.empty and not anchor.pronoun) or seen_only:
                 anchor, relation = None, None
+                if seen_only:
+                    # "... when the robot last saw it": a last sighting, not an event
+                    focus_info["seen"] = True
+                    focus_info["order"] = (
+                        "last" if said & _ORDER_LAST else ("first" if said & _ORDER_FIRST else None)
+                    )
         words = {t.lemma for i, t in enumerate(tokens) if i in main_idx} | {
             t.text for i, t in enumerate(tokens) if i in main_idx
         }
@@ -382,8 +422,11 @@ class Analyzer:
         analysis.present = bool(focus_info.get("present"))
         analysis.count_of = str(focus_info.get("count_of", "objects"))
         self._selectors(analysis, tokens, main_idx, words)
+        if focus_info.get("seen"):
+            analysis.seen = True
+            analysis.order = analysis.order or focus_info.get("order")  # type: ignore[assignment]
         analysis.target = self._target(analysis, tokens, focus_info)
-        self._refine_focus(analysis, words)
+        self._refine_focus(analysis, words, focus_info.get("wh_at"))
         anchor_clause = analysis.anchor
         if (
             anchor_clause is not None
@@ -454,7 +497,8 @@ class Analyzer:
                 kept.append(Concept(concept.text, concept.alternatives, required=False))
                 continue
             kept.append(concept)
-        clause.concepts = kept
+        named = {lem for m in clause.mentions if m.head for lem in m.head}
+        clause.concepts = [_discount(c, named) for c in kept]
         return clause
 
     def _scan_phrases(
@@ -475,8 +519,10 @@ class Analyzer:
                 window = positions[k : k + size]
                 if window[-1] - window[0] != size - 1 or any(i in taken for i in window):
                     continue
-                key = tuple(tokens[i].lemma for i in window if tokens[i].is_content)
-                if not key or len(key) != size:
+                if tokens[window[0]].text in ARTICLES or tokens[window[-1]].text in ARTICLES:
+                    continue
+                key = tuple(tokens[i].lemma for i in window if tokens[i].text not in ARTICLES)
+                if not key:
                     continue
                 found = lookup(key)
                 if found:
@@ -523,6 +569,12 @@ class Analyzer:
                 if window[-1] - window[0] != size - 1 or any(j in taken for j in window):
                     continue
                 key = tuple(tokens[j].lemma for j in window)
+                if (
+                    size == 1
+                    and (tokens[i].text in STOPWORDS or key[0] in STOPWORDS)
+                    and not (_after_determiner(tokens, i, index))
+                ):
+                    continue  # "can" in "where can I find" is not a watering can
                 found = index.match_object_key(key)
                 if not found and size == 1 and _after_determiner(tokens, i, index):
                     found = index.match_object_key(key, weak=True)
@@ -542,6 +594,7 @@ class Analyzer:
                 lem = tokens[j].lemma
                 if j in room_at:
                     rooms |= room_at[j]
+                    first = j
                     j -= 1
                     continue
                 if j in taken or not tokens[j].is_content or not index.is_descriptor(lem):
@@ -591,6 +644,7 @@ class Analyzer:
                     last,
                     frozenset(rooms),
                     conflicted,
+                    _after_preposition(tokens, first),
                 )
             )
             taken.update(window)
@@ -648,8 +702,17 @@ class Analyzer:
             return Mention("object", None, (), {}, 0, 0)
         return mentions[0] if mentions else None
 
-    def _refine_focus(self, a: Analysis, words: set[str]) -> None:
+    def _refine_focus(self, a: Analysis, words: set[str], wh_at: object) -> None:
         main = a.main
+        if (
+            a.focus is Focus.ACTIVITY
+            and isinstance(wh_at, int)
+            and a.target is not None
+            and not a.target.generic
+            and 0 < a.target.first - wh_at <= 2
+        ):
+            # "what laptop did someone use ...": a class right after the wh-word is the answer
+            a.focus, a.modality = Focus.OBJECT, Modality.NODE
         if a.focus is Focus.LOCATION and a.target is None:
             a.focus = Focus.ROOM
         if a.focus is Focus.ROOM and a.target is not None and a.copula and not main.concepts:
@@ -676,6 +739,24 @@ class Analyzer:
             a.focus = Focus.ACTIVITY
 
 
+_SUBSUMED = 0.6
+
+
+def _discount(concept: Concept, named: set[str]) -> Concept:
+    """Weaken paraphrases that only repeat an object the clause already names.
+
+    "work on the laptop": the paraphrase "laptop" of "work" is no evidence of working when the
+    laptop is required anyway; it still matches, below an event that says "works".
+    """
+    if not named:
+        return concept
+    alternatives = tuple(
+        (lemmas, weight if k == 0 or not lemmas <= named else min(weight, _SUBSUMED))
+        for k, (lemmas, weight) in enumerate(concept.alternatives)
+    )
+    return Concept(concept.text, alternatives, concept.required)
+
+
 def _in(i: int, span: tuple[int, int] | None) -> bool:
     return span is not None and span[0] <= i < span[1]
 
@@ -693,6 +774,19 @@ def _after_determiner(tokens: list[Token], i: int, index: GraphIndex) -> bool:
     while j >= 0 and tokens[j].kind == "word" and index.is_descriptor(tokens[j].lemma):
         j -= 1
     return j >= 0 and tokens[j].text in _DETERMINERS
+
+
+_SPATIAL_PREPOSITIONS = frozenset(
+    ["on", "onto", "in", "into", "at", "from", "under", "beneath", "below", "above", "over", "near", "beside", "by", "behind", "inside", "next", "off", "against", "across"]
+)
+
+
+def _after_preposition(tokens: list[Token], first: int) -> bool:
+    """Return whether the mention starting at ``first`` follows a spatial preposition."""
+    j = first - 1
+    while j >= 0 and (tokens[j].text in _DETERMINERS or tokens[j].text in ("of", "to")):
+        j -= 1
+    return j >= 0 and tokens[j].text in _SPATIAL_PREPOSITIONS
 
 
 def _only_fillers(tokens: list[Token], lo: int, hi: int) -> bool:
@@ -809,6 +903,12 @@ def _focus_of(words: list[str], lemmas: list[str], info: dict[str, object]) -> F
     if words and words[0] in _AUX and (wh is None or (wh > 0 and not _embedded_wh(words, wh))):
         # "did I make coffee ...?" unless the aux wraps an embedded wh-question
         return Focus.YESNO
+    if wh is None and words and (words[0] in _DETERMINERS or words[0] in _HEAD_FILLERS):
+        # a bare noun phrase ("the coordinates of the mug when last seen?") reads as "what is ..."
+        focus = _focus_of(["what", "is", *words], ["what", "be", *lemmas], info)
+        if isinstance(info.get("wh_at"), int):
+            info["wh_at"] = max(0, int(info["wh_at"]) - 2)  # type: ignore[call-overload]
+        return focus
     if wh is None:
         if any(w in ("whether",) for w in words):
             return Focus.YESNO
@@ -874,10 +974,12 @@ def _focus_of(words: list[str], lemmas: list[str], info: dict[str, object]) -> F
     while head_at < len(rest) and (
         rest[head_at] in ("is", "was", "are", "were", "be", "been")
         or rest[head_at] in _DETERMINERS
-        or rest[head_at] in _ORDER_FIRST | _ORDER_LAST | {"exact", "precise", "very", "most"}
+        or rest[head_at] in _ORDER_FIRST | _ORDER_LAST | _HEAD_FILLERS
     ):
         head_at += 1
     head = rest[head_at] if head_at < len(rest) else ""
+    if head == "time" and ({"spend", "spent", "total", "take", "took"} & set(rest)):
+        return Focus.DURATION
     if head in ("time", "hour", "date", "day", "moment") or rest_text.startswith(" exact time "):
         if " period " in rest_text or " interval " in rest_text:
             return Focus.INTERVAL
@@ -926,14 +1028,26 @@ def _focus_of(words: list[str], lemmas: list[str], info: dict[str, object]) -> F
     return Focus.OBJECT
 
 
+_AFTER_MAIN_DO = frozenset(
+    ["this", "that", "yesterday", "today", "tonight", "at", "in", "on", "after", "before", "during", "when", "while", "then", "next", "first", "last", "there", "here", "around", "between", "since", "until"]
+)
+
+
 def _does_something(words: list[str], lemmas: list[str]) -> bool:
-    """Return whether "do" is the main verb after the wh-word ("what did I do", "doing")."""
+    """Return whether "do" is the main verb after the wh-word ("what did I do", "doing").
+
+    One "did" is usually an auxiliary ("what did I drink from"); a second form, "doing"/"done",
+    or a "did" that ends its clause ("the first thing I did this morning") is the verb itself.
+    """
     if any(w in ("doing", "done") for w in words):
         return True
     forms = [i for i, lem in enumerate(lemmas) if lem == "do"]
-    if not forms:
-        return False
-    return not (forms[0] == 0 and len(forms) == 1)
+    if len(forms) >= 2:
+        return True
+    if forms and forms[0] > 0:
+        nxt = words[forms[0] + 1] if forms[0] + 1 < len(words) else ""
+        return nxt == "" or nxt in _AFTER_MAIN_DO or nxt[:1].isdigit()
+    return False
 
 
 def _embedded_wh(words: list[str], wh: int) -> bool:
@@ -961,6 +1075,8 @@ def _find_relation(
                 continue
             if key == ("when",) and (first_wh is None or i == first_wh):
                 continue
+            if i + size < n and tokens[i + size].text in _WH:
+                continue  # "during which time ...", "after what ...": part of the wh-phrase
             start = i + size
             end = start
             while end < n and tokens[end].text not in (",", "?", ";", ".", "!"):

@@ -152,6 +152,8 @@ STOPWORDS: frozenset[str] = frozenset(
         "ok",
         "okay",
     ]
+) | frozenset(
+    ["during", "before", "after", "since", "until", "till", "while", "within", "through", "across", "under", "between", "among", "toward", "towards", "behind", "beside", "near", "via", "per"]
 )
 """Function words: never content, never part of an activity or object reference."""
 
@@ -275,6 +277,11 @@ SCAFFOLD: frozenset[str] = frozenset(
         "graph",
         "scene",
         "log",
+        "map",
+        "frame",
+        "world",
+        "coordinate",
+        "coordinates",
         "record",
     ]
 )
@@ -593,7 +600,7 @@ ACTIVITY_GROUPS: tuple[frozenset[str], ...] = tuple(
         "boil|boil water|heat water|kettle",
         "heat|warm|microwave|warm up|reheat",
         "read|book|magazine|newspaper|look through",
-        "call|phone call|talk on the phone|make a call|phone|ring|dial",
+        "call|phone call|talk on the phone|make a call|phone|ring|dial|answer the phone|take a call",
         "talk|chat|discuss|converse|conversation|meeting|meet",
         "put|place|set|leave|drop|lay|set down|put down|place down|rest|deposit|put away|store",
         "take|pick|pick up|grab|lift|remove|fetch|collect|get|retrieve|take away",
@@ -603,11 +610,16 @@ ACTIVITY_GROUPS: tuple[frozenset[str], ...] = tuple(
         "turn on|switch on|power on|activate|start|boot|turn|switch",
         "turn off|switch off|power off|deactivate|shut down|shut off|stop",
         "fill|refill|pour|top up|fill up",
-        "empty|pour out|drain|throw away|discard|dispose|trash|bin",
+        "empty|pour out|drain|tip out",
+        "throw away|discard|dispose|get rid of|trash|bin|rubbish|garbage|waste|litter|toss|"
+        "throw out|take out the trash|take out the rubbish|chuck|dump",
+        "take away|take out|carry away|carry out|remove|take along|walk off with|leave carrying|"
+        "take out of the room",
+        "bring over|bring|fetch|deliver|bring in|carry in|hand over",
+        "water plant|water|give water|pour water|watering can|sprinkle",
         "watch|watch tv|television|tv|stream|video",
         "print|printer|copy|scan",
         "charge|plug|plug in|charger|recharge",
-        "water|water plant|plant|spray",
         "sit|sit down|seat|take a seat",
         "stand|stand up|get up|rise",
         "walk|enter|come in|arrive|walk in|come",
@@ -694,3 +706,9 @@ STATE_WORDS: frozenset[str] = frozenset(
     ]
 )
 """Operational states (time-variant attributes V^i, §III) a yes/no question may ask about."""
+
+PARTICLES: frozenset[str] = frozenset(
+    ["up", "down", "out", "away", "back", "over", "off", "in", "on", "around", "along", "through", "aside", "together", "apart"]
+)
+"""Verb particles ("pick up", "bring over"): part of a phrase when the lexicon knows it,
+otherwise too weak to require of an event."""

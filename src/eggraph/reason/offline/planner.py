@@ -16,7 +16,7 @@ from __future__ import annotations
 from eggraph.graph import EventGroundingGraph, View
 from eggraph.prune import TimeWindow
 from eggraph.reason.offline.engine import OfflineEngine
-from eggraph.reason.offline.intent import Analysis, Focus
+from eggraph.reason.offline.intent import Analysis
 from eggraph.reason.offline.selection import anchor_events, constraint_rooms
 
 _POINT_SLACK_NS = 60 * 1_000_000_000

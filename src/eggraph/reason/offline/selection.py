@@ -171,7 +171,7 @@ def role_objects(
 ) -> dict[int, list[int]]:
     """Return object id → events, for objects in ``events`` whose role fits the clause's activity.
 
-    Only for activities that single out an object (putting, taking, drinking from, §III's role
+    Only for activities that single out an object (putting, taking, moving, §III's role
     d^i_T): "what did I leave on the table?" wants the thing left, not the table or the other
     objects of the event. When no role description fits, or the activity involves every object
     alike ("make coffee" uses the mug and the machine), every involved object counts.

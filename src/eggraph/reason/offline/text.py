@@ -171,3 +171,19 @@ def lemmas_of(text: str) -> list[str]:
 def phrase_key(text: str) -> tuple[str, ...]:
     """Return the lemma sequence of a short phrase, stop words kept out ("coffee room")."""
     return tuple(lemmas_of(text))
+
+
+ARTICLES = frozenset({"a", "an", "the"})
+
+
+def name_key(text: str) -> tuple[str, ...]:
+    """Return the lemma sequence of a name or class, keeping every word but articles.
+
+    Names keep their function words: a "watering can" is not a "watering", and "can" is a
+    stop word everywhere else.
+    """
+    return tuple(
+        t.lemma
+        for t in analyze_text(text.replace("_", " "))
+        if t.kind in ("word", "num") and t.text not in ARTICLES
+    )

@@ -1,0 +1,56 @@
+"""``egg ask``: answer one question about a graph, offline by default (§V-B)."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import typer
+
+
+def register(app: typer.Typer) -> None:
+    """Add ``ask`` to the ``egg`` app."""
+
+    @app.command("ask")
+    def ask_command(
+        graph_file: Path = typer.Argument(..., help="Graph file (native or reference JSON)."),
+        question: str = typer.Argument(..., help="The question, in quotes."),
+        modality: str | None = typer.Option(
+            None,
+            "--modality",
+            "-m",
+            help="text | binary | node | time_point | time_interval | duration | position "
+            "(default: detected from the question).",
+        ),
+        now: str | None = typer.Option(
+            None,
+            "--now",
+            help="When the question is asked: 'YYYY-MM-DD HH:MM:SS' in the scene timezone "
+            "(default: the graph's last observation).",
+        ),
+        reasoner: str = typer.Option("offline", "--reasoner", help="Registered reasoner name."),
+        timezone: str = typer.Option("UTC", help="Timezone of a reference file's wall times."),
+        as_json: bool = typer.Option(False, "--json", help="Print the whole answer as JSON."),
+    ) -> None:
+        """Answer QUESTION from GRAPH_FILE: the value, then its explanation and evidence ids."""
+        from eggraph.cli.common import fail_on_egg_error
+        from eggraph.formats import load
+        from eggraph.reason.base import Modality
+        from eggraph.reason.memory import Memory
+
+        with fail_on_egg_error():
+            graph = load(graph_file, timezone=timezone)
+            wanted = Modality.parse(modality) if modality is not None else None
+            if now is not None:
+                from eggraph.clock import parse_wall
+
+                parse_wall(now, graph.timezone, field="--now")
+            memory = Memory(graph, reasoner=reasoner)
+        answer = memory.ask(question, modality=wanted, now=now)
+        if as_json:
+            print(json.dumps(answer.to_json(), ensure_ascii=False))
+            return
+        value = answer.value
+        shown = json.dumps(value, ensure_ascii=False) if not isinstance(value, str) else value
+        print(shown)
+        print(f"({answer.modality.value}, confidence {answer.confidence:.2f}) {answer.explanation}")
