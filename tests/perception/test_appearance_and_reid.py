@@ -30,7 +30,7 @@ def patch(bgr: tuple[int, int, int], shade: float = 1.0) -> Appearance:
     image[10:30, 10:30] = np.clip(np.array(bgr)[None, None, :] * ramp, 0, 255).astype(np.uint8)
     mask = np.zeros((40, 40), bool)
     mask[10:30, 10:30] = True
-    return appearance_of(image, mask)
+    return appearance_of(image, np.nonzero(mask))
 
 
 RED, BLUE, WHITE, BLACK = (40, 35, 190), (185, 75, 35), (232, 236, 236), (30, 28, 28)

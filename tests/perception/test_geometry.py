@@ -11,8 +11,8 @@ import pytest
 from eggraph.errors import DatasetError
 from eggraph.graph import Pose
 from eggraph.perception.camera import CameraIntrinsics, load_camera
-from eggraph.perception.geometry import quaternion_matrix, robust_centre, to_map
-from eggraph.perception.masks import bounding_box, rasterize
+from eggraph.perception.geometry import object_centre, quaternion_matrix, to_map
+from eggraph.perception.masks import bounding_box, rasterize, sample_pixels
 
 CAMERA = CameraIntrinsics(fx=100.0, fy=100.0, cx=80.0, cy=60.0, width=160, height=120)
 
@@ -37,7 +37,7 @@ def test_a_known_pose_and_depth_give_a_known_point() -> None:
     mask = np.zeros(CAMERA.shape, dtype=bool)
     mask[60, 80] = True  # the principal point: straight ahead
     mask[60, 130] = True  # 50 px right of it: 1 m right at 2 m depth
-    points = CAMERA.backproject(depth, mask)
+    points = CAMERA.backproject(depth, np.nonzero(mask))
     assert np.allclose(points, [[0.0, 0.0, 2.0], [1.0, 0.0, 2.0]])
     world = to_map(points, Pose((1.0, 2.0, 1.5), LOOKING_ALONG_X))
     # Straight ahead is 2 m along +x; "right" of a camera looking along +x is map -y.
@@ -48,7 +48,9 @@ def test_pixels_below_the_principal_point_are_below_the_camera_in_the_map() -> N
     depth = np.full(CAMERA.shape, 1.0, dtype=np.float32)
     mask = np.zeros(CAMERA.shape, dtype=bool)
     mask[110, 80] = True  # 50 px down
-    world = to_map(CAMERA.backproject(depth, mask), Pose((0.0, 0.0, 1.0), LOOKING_ALONG_X))
+    world = to_map(
+        CAMERA.backproject(depth, np.nonzero(mask)), Pose((0.0, 0.0, 1.0), LOOKING_ALONG_X)
+    )
     assert np.allclose(world, [[1.0, 0.0, 0.5]])
 
 
@@ -57,34 +59,70 @@ def test_backproject_drops_zero_nan_negative_and_infinite_depth() -> None:
     depth[0, :4] = [0.0, np.nan, -1.0, np.inf]
     mask = np.zeros(CAMERA.shape, dtype=bool)
     mask[0, :5] = True
-    points = CAMERA.backproject(depth, mask)
+    points = CAMERA.backproject(depth, np.nonzero(mask))
     assert points.shape == (1, 3)
     assert points[0, 2] == pytest.approx(1.5)
 
 
 def test_backproject_refuses_a_depth_of_the_wrong_shape() -> None:
     with pytest.raises(DatasetError, match="shape"):
-        CAMERA.backproject(np.ones((10, 10), np.float32), np.ones((10, 10), bool))
+        CAMERA.backproject(np.ones((10, 10), np.float32), np.nonzero(np.ones((10, 10), bool)))
 
 
-def test_robust_centre_ignores_background_and_flying_pixels() -> None:
+def test_object_centre_is_the_middle_of_the_body_without_background_and_flying_pixels() -> None:
     rng = np.random.default_rng(0)
-    body = rng.normal([1.0, 2.0, 0.8], 0.01, size=(500, 3))
-    background = rng.normal([4.0, 2.0, 0.8], 0.02, size=(40, 3))  # mask bled onto a far wall
+    body = rng.uniform([0.9, 1.9, 0.7], [1.1, 2.1, 0.9], size=(2000, 3))
+    background = rng.normal([4.0, 2.0, 0.8], 0.02, size=(60, 3))  # mask bled onto a far wall
     flying = rng.uniform(-5, 5, size=(10, 3))
-    centre = robust_centre(np.vstack([body, background, flying]))
+    centre = object_centre(np.vstack([body, background, flying]))
     assert centre is not None
-    assert math.dist(centre, (1.0, 2.0, 0.8)) < 0.01
+    assert math.dist(centre, (1.0, 2.0, 0.8)) < 0.005
 
 
-def test_robust_centre_needs_enough_points() -> None:
-    assert robust_centre(np.ones((3, 3))) is None
+def test_object_centre_finds_a_mug_seen_from_above_not_its_near_side() -> None:
+    """A mug (r = 4 cm) below the camera: its top disc and near side are in view."""
+    rng = np.random.default_rng(1)
+    angle = rng.uniform(np.pi / 2, 3 * np.pi / 2, 600)  # the half of the side facing -x
+    side = np.column_stack(
+        (1.0 + 0.04 * np.cos(angle), 2.0 + 0.04 * np.sin(angle), rng.uniform(0.8, 0.9, 600))
+    )
+    radius, turn = 0.04 * np.sqrt(rng.uniform(0, 1, 300)), rng.uniform(0, 2 * np.pi, 300)
+    top = np.column_stack(
+        (1.0 + radius * np.cos(turn), 2.0 + radius * np.sin(turn), np.full(300, 0.9))
+    )
+    points = np.vstack([side, top])
+    centre = object_centre(points)
+    assert centre is not None
+    assert math.dist(centre, (1.0, 2.0, 0.85)) < 0.004
+    assert math.dist(np.median(points, axis=0), (1.0, 2.0, 0.85)) > 0.02  # a plain median's error
+
+
+def test_object_centre_of_a_table_top_is_its_middle() -> None:
+    """A table top seen from above: the middle of what is in view."""
+    u, v = np.meshgrid(np.linspace(0, 1.2, 60), np.linspace(0, 0.8, 40))
+    points = np.column_stack((u.ravel(), v.ravel(), np.full(u.size, 0.75)))
+    centre = object_centre(points)
+    assert centre == pytest.approx((0.6, 0.4, 0.75), abs=0.01)
+
+
+def test_object_centre_needs_enough_points() -> None:
+    assert object_centre(np.ones((3, 3))) is None
 
 
 def test_rasterize_fills_a_polygon_inclusive_of_its_vertices() -> None:
     mask = rasterize([[10, 20], [19, 20], [19, 29], [10, 29]], 160, 120)
     assert mask.sum() == 100
     assert bounding_box(mask) == (10, 20, 20, 30)
+
+
+def test_sample_pixels_thins_large_masks_evenly_and_keeps_small_ones() -> None:
+    mask = np.zeros((120, 160), bool)
+    mask[10:110, 10:150] = True  # 14 000 pixels
+    rows, cols = sample_pixels(mask, limit=1000)
+    assert 900 <= len(rows) <= 1000
+    assert rows.min() < 15 and rows.max() > 105  # spread over the whole mask
+    assert mask[rows, cols].all()
+    assert len(sample_pixels(mask, limit=20_000)[0]) == 14_000
 
 
 def test_rasterize_takes_several_polygons() -> None:

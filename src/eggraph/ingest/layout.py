@@ -35,6 +35,10 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_valida
 from eggraph.errors import DatasetError
 from eggraph.graph import ObservationPose, Pose
 
+_Loader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+"""libyaml's safe loader when PyYAML has it: event YAMLs are mostly mask polygons, and the
+pure-Python parser spends ~0.5 s on a dozen of them."""
+
 CAMERA_FILE = "camera.yaml"
 SCENE_FILE = "scene.yaml"
 CAPTIONS_FILE = "object_captions.json"
@@ -109,7 +113,7 @@ def first_problem(error: ValidationError) -> tuple[str, str]:
 def read_yaml(path: Path) -> Any:
     """Return the parsed YAML at ``path``; unreadable or malformed → ``DatasetError``."""
     try:
-        return yaml.safe_load(path.read_text(encoding="utf-8"))
+        return yaml.load(path.read_text(encoding="utf-8"), Loader=_Loader)
     except FileNotFoundError:
         raise DatasetError("no such file", file=path) from None
     except (OSError, UnicodeDecodeError) as err:
@@ -142,7 +146,7 @@ def parse_event_file(path: Path) -> tuple[EventFile, str]:
     except OSError as err:
         raise DatasetError(f"cannot read: {err.strerror or err}", file=path) from err
     try:
-        data = yaml.safe_load(raw)
+        data = yaml.load(raw, Loader=_Loader)
     except yaml.YAMLError as err:
         raise DatasetError(f"not valid YAML: {err}".replace("\n", " "), file=path) from err
     if not isinstance(data, dict):

@@ -35,9 +35,9 @@ from eggraph.ingest.layout import (
     resolve,
 )
 from eggraph.perception.appearance import Appearance, appearance_of
-from eggraph.perception.camera import CameraIntrinsics
-from eggraph.perception.geometry import robust_centre, to_map
-from eggraph.perception.masks import bounding_box, rasterize
+from eggraph.perception.camera import CameraIntrinsics, Pixels
+from eggraph.perception.geometry import object_centre, to_map
+from eggraph.perception.masks import bounding_box, rasterize, sample_pixels
 
 KEYFRAMES = 8
 """Colour frames of the clip handed to an event captioner (evenly spaced, first and last)."""
@@ -236,10 +236,11 @@ def _sight(
             frames.warnings.append(f"{path}: {err.field}: {err.message}")
             positions.append(None)
             continue
-        positions.append(_locate(frames, frame, mask, odom, path, f"{prefix}.{which}_mask"))
+        pixels = sample_pixels(mask)
+        positions.append(_locate(frames, frame, pixels, odom, path, f"{prefix}.{which}_mask"))
         image = frames.colour_of(frame)
         if image is not None:
-            seen = appearance_of(image, mask)
+            seen = appearance_of(image, pixels)
             appearance = seen if appearance is None else appearance.merged(seen)
             views.append(_crop(image, mask))
     return Sighting(
@@ -256,24 +257,19 @@ def _sight(
 
 
 def _locate(
-    frames: _Frames,
-    frame: int,
-    mask: npt.NDArray[np.bool_],
-    odom: FrameOdometry,
-    path: Path,
-    key: str,
+    frames: _Frames, frame: int, pixels: Pixels, odom: FrameOdometry, path: Path, key: str
 ) -> Vec3 | None:
-    """Return the map-frame centre of ``mask``'s valid depth in ``frame``, or None (warned)."""
+    """Return the map-frame centre of the valid depth at ``pixels`` in ``frame``, or None (warned)."""
     try:
         depth = frames.depth_of(frame)
     except EggError as err:
         frames.warnings.append(err.one_line())
         return None
-    points = frames.camera.backproject(depth, mask)
-    centre = robust_centre(to_map(points, odom.camera))
+    points = frames.camera.backproject(depth, pixels)
+    centre = object_centre(to_map(points, odom.camera))
     if centre is None:
         frames.warnings.append(
-            f"{path}: {key}: only {len(points)} of {int(mask.sum())} masked pixels have valid "
+            f"{path}: {key}: only {len(points)} of {len(pixels[0])} masked pixels have valid "
             f"depth in {depth_frame(frames.image_dir, frame).name} (zero or NaN depth)"
         )
     return centre

@@ -17,6 +17,7 @@ import numpy as np
 import numpy.typing as npt
 
 from eggraph.errors import DatasetError
+from eggraph.perception.camera import Pixels
 
 HUE_BINS = 18
 """Hue bins (10° each) for the saturated, lit pixels."""
@@ -102,24 +103,20 @@ class Appearance:
         return list(_PALETTE)[int(np.argmin(distance))]
 
 
-def appearance_of(image: npt.NDArray[np.uint8], mask: npt.NDArray[np.bool_]) -> Appearance:
-    """Return the ``Appearance`` of the pixels of BGR ``image`` under boolean ``mask``.
+def appearance_of(image: npt.NDArray[np.uint8], pixels: Pixels) -> Appearance:
+    """Return the ``Appearance`` of BGR ``image`` at ``pixels`` (rows, columns; see masks).
 
-    Vectorized over the masked pixels: one colour conversion of the crop and one ``bincount``.
+    Vectorized: the pixels are gathered into one row, converted to HSV and CIELAB once, and
+    binned with one ``bincount``. Its weight (``pixels``) is the number of pixels sampled.
     """
-    if image.ndim != 3 or image.shape[2] != 3 or image.shape[:2] != mask.shape:
-        raise DatasetError(
-            f"colour frame shape {image.shape} does not match mask {mask.shape}", field="color"
-        )
-    rows = np.flatnonzero(mask.any(axis=1))
-    cols = np.flatnonzero(mask.any(axis=0))
+    rows, cols = pixels
+    if image.ndim != 3 or image.shape[2] != 3:
+        raise DatasetError(f"colour frame must be H×W×3, got {image.shape}", field="color")
     if not len(rows):
         raise DatasetError("mask covers no pixel", field="mask")
-    window = (slice(rows[0], rows[-1] + 1), slice(cols[0], cols[-1] + 1))
-    crop_mask = mask[window]
-    crop = np.ascontiguousarray(image[window])
-    hsv = cv2.cvtColor(crop, cv2.COLOR_BGR2HSV)[crop_mask].astype(np.int64)
-    lab = cv2.cvtColor(crop, cv2.COLOR_BGR2LAB)[crop_mask]
+    row = np.ascontiguousarray(image[rows, cols][None, :, :])
+    hsv = cv2.cvtColor(row, cv2.COLOR_BGR2HSV)[0].astype(np.int64)
+    lab = cv2.cvtColor(row, cv2.COLOR_BGR2LAB)[0].astype(np.float64)
     h, s, v = hsv[:, 0], hsv[:, 1], hsv[:, 2]
     chroma = (s >= _CHROMA_MIN_SAT) & (v >= _CHROMA_MIN_VAL)
     hue_bin = ((h + 90 // HUE_BINS) % 180) * HUE_BINS // 180  # bins centred on 0° (red)
@@ -127,7 +124,7 @@ def appearance_of(image: npt.NDArray[np.uint8], mask: npt.NDArray[np.bool_]) -> 
     grey_bin = HUE_BINS * SAT_BINS + np.minimum(v * GREY_BINS // 256, GREY_BINS - 1)
     bins = np.where(chroma, hue_bin * SAT_BINS + sat_bin, grey_bin)
     counts = np.bincount(bins, minlength=BINS).astype(np.float64)
-    median_lab = np.median(lab.astype(np.float64), axis=0)
+    median_lab = np.median(lab, axis=0)
     return Appearance(
         counts / counts.sum(), (median_lab[0], median_lab[1], median_lab[2]), len(bins)
     )

@@ -19,6 +19,8 @@ import yaml
 from eggraph.errors import DatasetError
 
 FloatArray = npt.NDArray[np.float64]
+Pixels = tuple[npt.NDArray[np.intp], npt.NDArray[np.intp]]
+"""Pixel coordinates as (rows, columns) index arrays, as ``np.nonzero`` returns them."""
 
 _KEYS = ("fx", "fy", "cx", "cy", "width", "height")
 
@@ -86,21 +88,16 @@ class CameraIntrinsics:
         except DatasetError as err:
             raise DatasetError(err.message, file=file, field=err.field) from err
 
-    def backproject(
-        self, depth: npt.NDArray[np.floating[Any]], mask: npt.NDArray[np.bool_]
-    ) -> FloatArray:
-        """Return the (N, 3) optical-frame points (m) of the masked pixels with valid depth.
+    def backproject(self, depth: npt.NDArray[np.floating[Any]], pixels: Pixels) -> FloatArray:
+        """Return the (N, 3) optical-frame points (m) of ``pixels`` (rows, columns) with valid depth.
 
         A pixel (u, v) with depth z (m) is ``((u - cx) z / fx, (v - cy) z / fy, z)``. Pixels
         whose depth is zero (no return), negative, NaN or infinite are dropped. Vectorized: one
-        boolean gather, no per-pixel Python loop.
+        gather, no per-pixel Python loop.
         """
-        if depth.shape != self.shape or mask.shape != self.shape:
-            raise DatasetError(
-                f"frame shape {depth.shape} / mask shape {mask.shape} != camera {self.shape}",
-                field="depth",
-            )
-        vs, us = np.nonzero(mask)
+        if depth.shape != self.shape:
+            raise DatasetError(f"depth shape {depth.shape} != camera {self.shape}", field="depth")
+        vs, us = pixels
         z = depth[vs, us].astype(np.float64, copy=False)
         keep = np.isfinite(z) & (z > 0)
         z = z[keep]

@@ -3,8 +3,9 @@
 The paper retrieves an object's position "by projecting its segmented point cloud from the depth
 image". Here: back-project the masked pixels (``CameraIntrinsics.backproject``), move the points
 to the map frame with the camera's optical-frame pose (position + quaternion x, y, z, w, in the
-REP-103 map frame), and take a robust centre — segmentation bleeds onto the background at the
-mask border and depth sensors return flying pixels there, so a plain mean would be dragged.
+REP-103 map frame), and estimate the centre of the object's body from the visible surface
+(``object_centre``) — robustly, because segmentation bleeds onto the background at the mask
+border and depth sensors return flying pixels there.
 """
 
 from __future__ import annotations
@@ -23,9 +24,14 @@ FloatArray = npt.NDArray[np.float64]
 MIN_POINTS = 10
 """Fewest valid depth points a centre is computed from; fewer is a failed observation."""
 
-OUTLIER_MADS = 3.0
-"""Points farther from the median than this many (scaled) median absolute deviations are
-dropped before the final centre."""
+OUTLIER_MADS = 6.0
+"""Points whose distance to the median exceeds the median distance by more than this many
+scaled median absolute deviations are outliers (background, flying pixels). Wide, because a
+large object's own extent spreads the distances."""
+
+EXTENT_PERCENTILE = 0.5
+"""The visible extent of an object runs from this percentile of its inlier points to 100 minus
+it, per axis: the extremes, less the last stray pixels."""
 
 
 def quaternion_matrix(q: Sequence[float]) -> FloatArray:
@@ -62,21 +68,30 @@ def to_map(points: FloatArray, pose: Pose) -> FloatArray:
     return points @ rotation.T + np.asarray(pose.position, dtype=np.float64)
 
 
-def robust_centre(points: FloatArray) -> Vec3 | None:
-    """Return a robust centre of a point cloud (m), or None with too few points.
-
-    The component-wise median; then the points whose distance to it is at most the median
-    distance plus ``OUTLIER_MADS`` scaled MADs of the distances (so background pixels at the
-    mask border and flying pixels drop out); then the component-wise median of those. With
-    fewer than ``MIN_POINTS`` points the observation is too thin to trust and None is returned.
-    """
-    if len(points) < MIN_POINTS:
-        return None
+def inliers(points: FloatArray) -> FloatArray:
+    """Return the points without outliers (``OUTLIER_MADS``), or all of them if too few remain."""
     median = np.median(points, axis=0)
     distance = np.linalg.norm(points - median, axis=1)
     typical = float(np.median(distance))
     spread = 1.4826 * float(np.median(np.abs(distance - typical)))
-    inliers = points[distance <= typical + OUTLIER_MADS * spread]
-    if len(inliers) >= MIN_POINTS:
-        median = np.median(inliers, axis=0)
-    return (float(median[0]), float(median[1]), float(median[2]))
+    kept = points[distance <= typical + OUTLIER_MADS * spread]
+    return kept if len(kept) >= MIN_POINTS else points
+
+
+def object_centre(points: FloatArray) -> Vec3 | None:
+    """Return an object's centre (m) from its visible map-frame points, or None if too few.
+
+    An object's position is the centre of its body, but a depth camera sees only its near
+    surface: the median of the points is pulled towards the camera by about the object's radius
+    and, for a table seen from above, up to its top. So: drop outliers (``inliers``), then take
+    the middle of the visible extent along each map axis (from the ``EXTENT_PERCENTILE`` to the
+    100 − ``EXTENT_PERCENTILE`` percentile). That is the body's centre whenever the object's top
+    or far edge is in view, as it is for objects below the camera; an object seen only from the
+    side is placed short of its centre by up to half its depth. With fewer than ``MIN_POINTS``
+    points the observation is too thin to trust and None is returned.
+    """
+    if len(points) < MIN_POINTS:
+        return None
+    lo, hi = np.percentile(inliers(points), [EXTENT_PERCENTILE, 100 - EXTENT_PERCENTILE], axis=0)
+    centre = (lo + hi) / 2
+    return (float(centre[0]), float(centre[1]), float(centre[2]))

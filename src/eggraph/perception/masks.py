@@ -79,3 +79,20 @@ def bounding_box(mask: BoolArray) -> tuple[int, int, int, int]:
     rows = np.flatnonzero(mask.any(axis=1))
     cols = np.flatnonzero(mask.any(axis=0))
     return int(cols[0]), int(rows[0]), int(cols[-1]) + 1, int(rows[-1]) + 1
+
+
+MAX_PIXELS = 20_000
+"""Masked pixels measured per object and frame at most: a table at 800×600 covers 10^5, and its
+extent percentiles and colour histogram are as good from an even fifth of them."""
+
+
+def sample_pixels(
+    mask: BoolArray, limit: int = MAX_PIXELS
+) -> tuple[npt.NDArray[np.intp], npt.NDArray[np.intp]]:
+    """Return (rows, columns) of the masked pixels, every k-th in raster order if over ``limit``.
+
+    The stride is deterministic (same input, same sample) and spreads the sample evenly.
+    """
+    rows, cols = np.nonzero(mask)
+    step = -(-len(rows) // limit)
+    return (rows[::step], cols[::step]) if step > 1 else (rows, cols)
