@@ -160,3 +160,12 @@ def test_two_bad_replies_raise_with_both_raw_outputs_and_the_usage() -> None:
     assert err.usage.calls == 2
     assert "after one repair round" in str(err)
     assert "\n" not in str(err).split(":", 1)[0]
+
+
+def test_a_refusal_for_another_reason_keeps_the_mode_and_raises() -> None:
+    with FakeChatServer([error(400, "maximum context length is 8192 tokens")]) as server:
+        client = make_client(server)
+        with pytest.raises(RequestRejectedError, match="context length"):
+            ask_structured(client, ASK, Verdict, name="verdict")
+    assert len(server.requests) == 1
+    assert client.structured_mode is StructuredMode.AUTO

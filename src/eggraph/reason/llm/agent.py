@@ -53,7 +53,7 @@ from eggraph.reason.llm.prompts import (
 )
 from eggraph.reason.llm.reasoner import LLMAnswerer, UsageMeter, fell_back, log, to_answer
 from eggraph.reason.llm.schemas import ANSWER_MODELS
-from eggraph.reason.llm.structured import ask_structured, strict_schema
+from eggraph.reason.llm.structured import ask_structured, refuses, strict_schema
 
 MAX_TOOL_OUTPUT = 6000
 """Characters of one tool result sent back; longer results are cut with a note to narrow down."""
@@ -375,7 +375,7 @@ class AgentAnswerer:
                 self.client, messages, model, name=f"answer_{modality.value}"
             ).value
         except RequestRejectedError as err:
-            if err.status not in (400, 404, 422, 501):
+            if not refuses(err, ("tool", "function")):
                 return self._fall_back(err, question, modality, view, now)
             log.warning("the server refused tool calls (%s); answering without tools", err.detail)
             plain = LLMAnswerer(self.client, fallback=self.fallback)

@@ -83,7 +83,7 @@ class LLMPlanner:
         self.fallback = fallback
         self.max_events = max_events
         self.notes: list[str] = []
-        self._narrowed = "the whole history; all rooms"
+        self._narrowed = ("", "")  # (question, what stage 1 chose for it), for stage 2's prompt
 
     def stage1(
         self, question: str, graph: EventGroundingGraph, now: int
@@ -106,9 +106,8 @@ class LLMPlanner:
             # [] or only unknown ids: the question happens somewhere, so do not restrict
             rooms = frozenset(known) if known else None
         names = sorted(graph.rooms[r].name for r in rooms) if rooms is not None else []
-        self._narrowed = (
-            f"{_window_text(window, graph.timezone)}; {', '.join(names) or 'all rooms'}"
-        )
+        chosen = f"{_window_text(window, graph.timezone)}; {', '.join(names) or 'all rooms'}"
+        self._narrowed = (question, chosen)
         return window, rooms
 
     @staticmethod
@@ -138,7 +137,9 @@ class LLMPlanner:
                 self.max_events,
                 dropped,
             )
-        messages = stage2_messages(question, graph, candidates, self._narrowed, now)
+        asked, chosen = self._narrowed
+        narrowed = chosen if asked == question else "the time and rooms chosen for the question"
+        messages = stage2_messages(question, graph, candidates, narrowed, now)
         try:
             reply = ask_structured(self.client, messages, Stage2Reply, name="stage2").value
         except ReasonerError as err:

@@ -9,8 +9,8 @@ promise, so the request degrades step by step (``StructuredMode``):
 2. ``json_object`` — JSON mode, the schema written into the prompt;
 3. ``text`` — no response format; the JSON is extracted from the reply.
 
-A server that rejects a mode (HTTP 400/422) is asked again one mode lower, and the client
-remembers the mode that worked. Whatever the mode, the reply is parsed the same way: reasoning
+A server that rejects a mode (HTTP 400/422 naming the response format) is asked again one mode
+lower, and the client remembers the mode that worked. Whatever the mode, the reply is parsed the same way: reasoning
 blocks (``<think>…</think>`` and kin, closed, orphaned or cut off) are dropped, the JSON object
 is taken whole, from a code fence, or found inside the text, and validated by the pydantic
 model. A reply that fails gets exactly one repair round — the model sees its reply and the
@@ -39,6 +39,20 @@ _CLOSED = re.compile(rf"<({_TAGS})>.*?</\1\s*>|\[THINK\].*?\[/THINK\]", re.S | r
 _ORPHAN_CLOSE = re.compile(rf"</(?:{_TAGS})\s*>|\[/THINK\]", re.I)
 _UNCLOSED = re.compile(rf"<(?:{_TAGS})>|\[THINK\]", re.I)
 _FENCE = re.compile(r"```[ \t]*(?:json|JSON|jsonc)?[ \t]*\n?(.*?)```", re.S)
+
+
+_FORMAT_WORDS = ("response_format", "json", "schema", "format", "structured", "guided", "grammar")
+
+
+def refuses(err: RequestRejectedError, words: tuple[str, ...]) -> bool:
+    """Return whether ``err`` is the server refusing a feature named by one of ``words``.
+
+    Only such refusals change how the request is made: a 400 for another reason (a prompt
+    over the context length, a bad model name) is an error, and must not lower the structured
+    mode that later requests use.
+    """
+    detail = err.detail.lower()
+    return err.status in (400, 404, 415, 422, 501) and any(word in detail for word in words)
 
 
 class StructuredOutputError(LLMError):
@@ -246,7 +260,7 @@ def ask_structured(
         try:
             first = client.chat(sent, response_format=response_format(mode, model, name))
         except RequestRejectedError as err:
-            if err.status not in (400, 415, 422, 501):
+            if not refuses(err, _FORMAT_WORDS):
                 raise
             rejected = err
             continue
