@@ -335,6 +335,7 @@ class Analysis:
     main: Clause
     anchor: Clause | None = None
     relation: str | None = None  # "before", "after", "during"
+    anchor_time: TimeExpr | None = None  # a time said inside the anchor clause, for it alone
     immediate: bool = False
     order: str | None = None  # "first", "last"
     rank: str | None = None  # "most", "least"
@@ -392,6 +393,8 @@ class Analyzer:
         relation, immediate, anchor_range = _find_relation(tokens, used, skip, focus)
         main_idx = [i for i in range(len(tokens)) if not used[i] and not _in(i, anchor_range)]
         drop = _TIME_META if focus.value in _TIME_FOCI else frozenset()
+        if focus.value in _TIME_FOCI and re.search(r"\b(?:it|that|this)\s+(?:take|took|takes)\b", norm):
+            drop = drop | {"take"}  # "how long did it take to ...": time, not taking
         main = self._clause(tokens, main_idx, drop)
         anchor = None
         if anchor_range is not None:
@@ -412,9 +415,17 @@ class Analyzer:
         words = {t.lemma for i, t in enumerate(tokens) if i in main_idx} | {
             t.text for i, t in enumerate(tokens) if i in main_idx
         }
+        main_time, anchor_time = time, None
+        if anchor is not None and anchor_range is not None and time.found:
+            lo = tokens[anchor_range[0]].start
+            hi = tokens[anchor_range[1] - 1].end if anchor_range[1] > anchor_range[0] else lo
+            if all(lo <= a and b <= hi + 1 for a, b in time.spans):
+                # "what did I do after making coffee between 8 and 9?": the time places the anchor
+                main_time, anchor_time = TimeExpr(), time
         analysis = Analysis(
-            question, focus, default_modality, time, main, anchor, relation, immediate
+            question, focus, default_modality, main_time, main, anchor, relation, immediate
         )
+        analysis.anchor_time = anchor_time
         analysis.endpoint = (
             "end" if {"end", "finish", "stop", "ended", "finished", "stopped"} & words else "start"
         )
@@ -576,7 +587,10 @@ class Analyzer:
                 ):
                     continue  # "can" in "where can I find" is not a watering can
                 found = index.match_object_key(key)
-                if not found and size == 1 and _after_determiner(tokens, i, index):
+                if not found and size == 1 and _after_determiner(tokens, i, index) and not (
+                    i + 1 < len(tokens) and tokens[i + 1].is_content
+                ):
+                    # a caption word names an object only as the head of its noun phrase
                     found = index.match_object_key(key, weak=True)
                 if found:
                     best = (size, found)
@@ -893,6 +907,12 @@ def _focus_of(words: list[str], lemmas: list[str], info: dict[str, object]) -> F
     wh = next((i for i, w in enumerate(words) if w in _WH), None)
     imperative = words[0] if words else ""
     if imperative in ("list", "name", "identify", "enumerate"):
+        # "name the room where ...", "list the objects ...": as "what is the <noun> ..."
+        if len(words) > 1 and words[1] in _DETERMINERS:
+            focus = _focus_of(["what", "is", *words[1:]], ["what", "be", *lemmas[1:]], info)
+            if isinstance(info.get("wh_at"), int):
+                info["wh_at"] = max(0, int(info["wh_at"]) - 1)  # type: ignore[call-overload]
+            return focus
         info["wh_at"] = 0
         return Focus.OBJECT
     if imperative in ("describe",):

@@ -40,9 +40,7 @@ class OfflinePlanner:
         index = self.engine.index(graph)
         window = time_window(analysis, index.longest_event)
         if analysis.anchor is not None:
-            anchors = anchor_events(
-                analysis, graph.view() if window is None else _window_view(graph, window), index
-            )
+            anchors = anchor_events(analysis, graph.view(), index)
             if anchors:
                 lo = min(graph.events[e].start for e in anchors)
                 hi = max(graph.events[e].end for e in anchors)
@@ -90,9 +88,3 @@ def time_window(analysis: Analysis, longest_event_ns: int) -> TimeWindow | None:
     if start is None and end is None:
         return None
     return TimeWindow(start, end)
-
-
-def _window_view(graph: EventGroundingGraph, window: TimeWindow) -> View:
-    from eggraph.prune import time_prune
-
-    return time_prune(graph.view(), window)

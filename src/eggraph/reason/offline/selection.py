@@ -95,12 +95,17 @@ def clause_events(
     pool: Iterable[int] = view.events
     if window is not None and (window[0] is not None or window[1] is not None):
         lo, hi = window
-        pool = [
-            e
-            for e in pool
-            if (lo is None or graph.events[e].end >= lo)
-            and (hi is None or graph.events[e].start <= hi)
-        ]
+        if view.is_whole_graph or len(view.events) > graph.count_starting_within(lo, hi):
+            # the graph's start index finds the window's events in O(log n + k)
+            kept = view.events
+            pool = [e for e in graph.events_overlapping(lo, hi) if e in kept]
+        else:
+            pool = [
+                e
+                for e in pool
+                if (lo is None or graph.events[e].end >= lo)
+                and (hi is None or graph.events[e].start <= hi)
+            ]
     if rooms and clause.rooms:
         chosen = best_rooms(clause.rooms)
         pool = [e for e in pool if graph.events[e].room in chosen]
@@ -129,7 +134,13 @@ def anchor_events(a: Analysis, view: View, index: GraphIndex) -> set[int]:
     """Return the events of ``view`` that the anchor clause ("after I made coffee") names."""
     if a.anchor is None:
         return set()
-    found = clause_events(a.anchor, view, index)
+    time = a.anchor_time or a.time
+    window = None
+    if time.start is not None or time.end is not None:
+        window = (time.start, time.end)
+    elif time.point is not None:
+        window = (time.point - index.longest_event, time.point + index.longest_event)
+    found = clause_events(a.anchor, view, index, window=window)
     return set(found) if (a.anchor.concepts or a.anchor.mentions or a.anchor.rooms) else set()
 
 
