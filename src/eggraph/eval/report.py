@@ -21,7 +21,6 @@ import csv
 import io
 import json
 import statistics
-import tempfile
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import asdict, dataclass
 from pathlib import Path
@@ -475,17 +474,9 @@ def _save(fig: Any, header: dict[str, Any], path: Path) -> None:
         f"eggraph {header.get('versions', {}).get('eggraph')}"
     )
     fig.axes[0].set_title(subtitle, fontsize=7, color="0.4", loc="left")
-    path.parent.mkdir(parents=True, exist_ok=True)
-    with tempfile.NamedTemporaryFile(
-        prefix=f".{path.name}.", suffix=".tmp", dir=path.parent, delete=False
-    ) as handle:
-        tmp = Path(handle.name)
-    try:
-        fig.savefig(tmp, format="png", dpi=120, metadata={"Description": json.dumps(header)})
-        tmp.replace(path)
-    except BaseException:
-        tmp.unlink(missing_ok=True)
-        raise
+    png = io.BytesIO()
+    fig.savefig(png, format="png", dpi=120, metadata={"Description": json.dumps(header)})
+    write_atomic(path, png.getvalue())
 
 
 # -- everything -----------------------------------------------------------------------------------
