@@ -80,7 +80,8 @@ class EventObservation:
 
     ``key`` is the event YAML's path relative to the dataset root and ``digest`` identifies its
     content (the ``--append`` bookkeeping); ``description`` is the dataset's summary, if any;
-    ``keyframes`` are colour frames of the clip for an event captioner.
+    ``keyframes`` are colour frames of the clip for an event captioner; ``frames_read`` counts
+    the RGB-D frames whose colour or depth image was read.
     """
 
     key: str
@@ -106,7 +107,7 @@ class _Frames:
     colour: dict[int, npt.NDArray[np.uint8] | None] = field(default_factory=dict)
     depth: dict[int, npt.NDArray[np.float32]] = field(default_factory=dict)
     warnings: list[str] = field(default_factory=list)
-    read: int = 0
+    read: set[int] = field(default_factory=set)
 
     def depth_of(self, frame: int) -> npt.NDArray[np.float32]:
         if frame not in self.depth:
@@ -117,7 +118,7 @@ class _Frames:
                 raise DatasetError("missing depth frame", file=path) from None
             except (OSError, ValueError) as err:
                 raise DatasetError(f"unreadable depth frame: {err}", file=path) from err
-            self.read += 1
+            self.read.add(frame)
             if array.shape != self.camera.shape or not np.issubdtype(array.dtype, np.floating):
                 raise DatasetError(
                     f"depth is {array.dtype} {array.shape}, expected float metres "
@@ -136,7 +137,7 @@ class _Frames:
             if image is None:
                 self.warnings.append(f"{path}: missing or unreadable colour frame")
             else:
-                self.read += 1
+                self.read.add(frame)
                 if image.shape[:2] != self.camera.shape:
                     self.warnings.append(
                         f"{path}: colour frame is {image.shape[1]}x{image.shape[0]}, camera is "
@@ -204,7 +205,7 @@ def observe_event(
         keyframes=_keyframes(image_dir, spec.from_frame, spec.to_frame),
         clip=resolve(spec.clip_path, path) if spec.clip_path else None,
         warnings=tuple(warnings),
-        frames_read=frames.read,
+        frames_read=len(frames.read),
     )
 
 

@@ -2,7 +2,7 @@
 
 The builder never reads ``truth.json``; this module does, after a build, to say how far the
 measured object positions are from the true ones (the centre of each object's main body at the
-event's first and last frame) and, for ``--reid appearance``, how well sightings were grouped
+event's first and last frame, where the object is masked in those frames) and, for ``--reid appearance``, how well sightings were grouped
 into objects: pairwise precision and recall — of the sighting pairs put in one object, the share
 that truly are one object, and of those that truly are, the share put together.
 
@@ -32,6 +32,9 @@ class BuildScore:
 
     ``errors_by_class`` maps object class → errors. ``precision``/``recall``/``f1`` are pairwise
     over the sightings matched to the truth log; ``unmatched`` counts sightings it does not know.
+    ``incomparable`` counts samples the truth has no position for: the truth log gives positions
+    at the event's first and last frame, and an object first (or last) masked in another frame —
+    out of view until the person brings it, carried off before the end — was elsewhere then.
     """
 
     errors: tuple[float, ...]
@@ -39,6 +42,7 @@ class BuildScore:
     precision: float
     recall: float
     unmatched: int
+    incomparable: int
 
     @property
     def f1(self) -> float:
@@ -58,15 +62,22 @@ def score_build(report: BuildReport, truth_path: str | Path) -> BuildScore:
         path = path / "truth.json"
     try:
         truth = json.loads(path.read_text(encoding="utf-8"))
-        expected: dict[tuple[str, str], tuple[Vec3, Vec3]] = {}
+        expected: dict[tuple[str, str], tuple[Vec3 | None, Vec3 | None]] = {}
         classes: dict[str, str] = {n: o["object_class"] for n, o in truth["objects"].items()}
         for activity in truth["activities"]:
             observation = activity.get("observation")
             if not observation:
                 continue
             keys = {observation["yaml"], f"{observation['batch']}/{observation['event']}"}
+            seen = observation.get("objects") or {}
             for inv in activity["involved"]:
-                pair = (_vec(inv["first_position"]), _vec(inv["last_position"]))
+                frames = seen.get(inv["name"], {})
+                first = frames.get("first_frame", observation["from_frame"])
+                last = frames.get("last_frame", observation["to_frame"])
+                pair = (
+                    _vec(inv["first_position"]) if first == observation["from_frame"] else None,
+                    _vec(inv["last_position"]) if last == observation["to_frame"] else None,
+                )
                 for key in keys:
                     expected[(key, inv["name"])] = pair
     except (OSError, ValueError, KeyError, TypeError) as err:
@@ -75,7 +86,7 @@ def score_build(report: BuildReport, truth_path: str | Path) -> BuildScore:
     errors: list[float] = []
     by_class: dict[str, list[float]] = {}
     pairs: list[tuple[str, int]] = []
-    unmatched = 0
+    unmatched = incomparable = 0
     for s in report.sightings:
         true = expected.get((s.event, s.label))
         if true is None:
@@ -83,13 +94,22 @@ def score_build(report: BuildReport, truth_path: str | Path) -> BuildScore:
             continue
         pairs.append((s.label, s.object_id))
         for measured, real in ((s.first, true[0]), (s.last, true[1])):
-            if measured is not None:
-                error = math.dist(measured, real)
-                errors.append(error)
-                by_class.setdefault(classes.get(s.label, "?"), []).append(error)
+            if measured is None:
+                continue
+            if real is None:
+                incomparable += 1
+                continue
+            error = math.dist(measured, real)
+            errors.append(error)
+            by_class.setdefault(classes.get(s.label, "?"), []).append(error)
     precision, recall = _pairwise(pairs)
     return BuildScore(
-        tuple(errors), {k: tuple(v) for k, v in by_class.items()}, precision, recall, unmatched
+        tuple(errors),
+        {k: tuple(v) for k, v in by_class.items()},
+        precision,
+        recall,
+        unmatched,
+        incomparable,
     )
 
 

@@ -21,7 +21,7 @@ from eggraph.graph import Pose, Vec3
 
 FloatArray = npt.NDArray[np.float64]
 
-MIN_POINTS = 10
+MIN_POINTS = 5
 """Fewest valid depth points a centre is computed from; fewer is a failed observation."""
 
 OUTLIER_MADS = 6.0
