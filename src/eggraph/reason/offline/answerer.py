@@ -26,7 +26,7 @@ from eggraph.clock import NS_PER_S, format_wall
 from eggraph.graph import EventGroundingGraph, EventNode, ObjectNode, View
 from eggraph.reason.base import Answer, Modality, unknown_value
 from eggraph.reason.offline.engine import OfflineEngine
-from eggraph.reason.offline.grounding import GraphIndex
+from eggraph.reason.offline.grounding import Concept, GraphIndex
 from eggraph.reason.offline.intent import Analysis, Focus
 from eggraph.reason.offline.lexicon import COLOURS, MATERIALS, PATTERNS
 from eggraph.reason.offline.selection import (
@@ -81,6 +81,9 @@ class OfflineAnswerer:
             return Answer.unknown(modality, str(reason))
         return _render(result, modality, analysis, graph)
 
+
+_SCORE_TIER = 0.3
+"""Events matching this much worse than the best match are not the occasion asked about."""
 
 _FOCI_OF: dict[Modality, tuple[Focus, ...]] = {
     Modality.BINARY: (Focus.YESNO,),
@@ -153,6 +156,10 @@ class _Solver:
             window=self.window(),
             target=a.target,
         )
+        if a.main.concepts and scores:
+            # a paraphrase that only repeats a named object is weak evidence beside an exact word
+            floor = max(scores.values()) - _SCORE_TIER
+            scores = {e: v for e, v in scores.items() if v >= floor}
         events = sorted((self.graph.events[e] for e in scores), key=lambda e: (e.start, e.id))
         if (
             a.time.point is not None
@@ -599,7 +606,7 @@ class _Solver:
             else:
                 event = self.pick_event(located, r)
             room = event.room or 0
-        r.text = self.graph.rooms[room].name
+        r.text = _spoken(self.graph.rooms[room].name)
         r.nodes_used += [event.id, room]
         r.edges_used += [e.id for e in self.graph.edges_of_event(event.id) if e.kind == "location"]
         r.position = event.position or self.graph.rooms[room].position
@@ -662,8 +669,52 @@ class _Solver:
             r.because = f"{obj.name} (node {obj.id}) was at {r.text} at {self._wall(t)}"
             return
         r.nodes_used.append(room)
-        r.text = self.graph.rooms[room].name
-        r.because = f"{obj.name} (node {obj.id}) was in {r.text} (room {room}) at {self._wall(t)}"
+        name = _spoken(self.graph.rooms[room].name)
+        r.text = name
+        r.because = f"{obj.name} (node {obj.id}) was in {name} (room {room}) at {self._wall(t)}"
+        gone = self._carried_off(obj, t)
+        if gone is not None:
+            event, how = gone
+            r.nodes_used.append(event.id)
+            r.edges_used += [e.id for e in self.graph.edges_of_event(event.id) if e.node == obj.id]
+            if a.seen or not a.present:
+                r.text = f"in the {name}, as the person {how} the room"
+            else:
+                r.text = f"not in any room the robot has seen since: the person {how} the {name}"
+            r.because = (
+                f"event {_cite(event, self.tz)} is the last one of {obj.name} (node {obj.id})"
+            )
+
+    def _carried_off(self, obj: ObjectNode, t: int) -> tuple[EventNode, str] | None:
+        """Return the object's last event before ``t`` if it took the object out of view.
+
+        The role d^i_T says so ("taken out of the room", "carried away", "thrown away"); the
+        spatial edge may still be open because nothing closed it — the robot did not see where
+        the object went.
+        """
+        graph = self.graph
+        past = [graph.events[ev] for ev in graph.events_of(obj.id) if graph.events[ev].start <= t]
+        if not past:
+            return None
+        last = max(past, key=lambda e: (e.end, e.id))
+        if any(s.t > last.end for s in obj.positions if s.t <= t):
+            return None
+        role = next(
+            (e.role for e in graph.edges_of_event(last.id) if e.node == obj.id and e.role), ""
+        )
+        for concept, how in self._removals():
+            if self.index.text_matches([concept], role) > 0 or (
+                not role and self.index.text_matches([concept], last.summary) > 0
+            ):
+                return last, how
+        return None
+
+    def _removals(self) -> list[tuple[Concept, str]]:
+        index = self.index
+        return [
+            (index.concept(["take", "away"], "take away"), "took it out of"),
+            (index.concept(["throw", "away"], "throw away"), "threw it away in"),
+        ]
 
     def time(self, r: _Result) -> None:
         a = self.a
@@ -861,7 +912,7 @@ class _Solver:
             events = events[:1]
         if not events:
             raise _UnanswerableError(f"no event involving {obj.name} was observed")
-        shown = events[-5:]
+        shown = events[-3:]
         parts = []
         for e in shown:
             role = next(
@@ -873,10 +924,9 @@ class _Solver:
                 "",
             )
             room = graph.rooms[e.room].name if e.room is not None and e.room in graph.rooms else ""
-            parts.append(
-                f"{_clock(e.start, self.tz)}{' in the ' + room if room else ''}: {e.summary.rstrip('.')}"
-                + (f" ({role})" if role else "")
-            )
+            where = f" in the {_spoken(room)}" if room else ""
+            said = f" ({_spoken(obj.name)}: {role})" if role else ""
+            parts.append(f"{_clock(e.start, self.tz)}{where}: {e.summary.rstrip('.')}{said}")
             r.edges_used += [edge.id for edge in graph.edges_of_event(e.id) if edge.node == obj.id]
         r.text = "; ".join(parts)
         r.nodes_used += [obj.id, *(e.id for e in shown)]
@@ -1083,6 +1133,11 @@ def _words_in(obj: ObjectNode, vocabulary: dict[str, str]) -> list[str]:
         if word in vocabulary and word not in seen:
             seen.append(word)
     return seen
+
+
+def _spoken(name: str) -> str:
+    """Return a node name as words ("coffee_room" → "coffee room")."""
+    return name.replace("_", " ")
 
 
 def _canonical(summary: str) -> str:

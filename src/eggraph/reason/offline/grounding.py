@@ -25,8 +25,11 @@ from rapidfuzz import fuzz, process
 from eggraph.graph import EventGroundingGraph
 from eggraph.reason.offline.lexicon import (
     ACTIVITY_GROUPS,
+    BEVERAGES,
     COLOUR_FAMILY,
     COLOURS,
+    CONSUMABLES,
+    FOODS,
     MATERIAL_FAMILY,
     MATERIALS,
     OBJECT_GROUPS,
@@ -43,6 +46,7 @@ EXACT = 1.0
 SYNONYM = 0.85
 FUZZY = 0.7
 WEAK = 0.5
+SOFT = 0.5
 
 
 @lru_cache(maxsize=1 << 16)
@@ -99,6 +103,9 @@ class ObjectEntry:
     descriptors: frozenset[str]
     colours: frozenset[str]
     materials: frozenset[str]
+    primary_colours: frozenset[str] = frozenset()
+    """The object's main colour: the one in its name, else the first its caption names."""
+    name_words: frozenset[str] = frozenset()
 
 
 @dataclass(frozen=True)
@@ -112,6 +119,8 @@ class Concept:
     text: str
     alternatives: tuple[tuple[frozenset[str], float], ...]
     required: bool = True
+    rivals: frozenset[str] = frozenset()
+    """Lemmas that contradict a *soft* concept: without them, a document missing it still fits."""
 
 
 @dataclass
@@ -219,7 +228,18 @@ class GraphIndex:
             materials = frozenset(MATERIALS[w] for w in words if w in MATERIALS)
             patterns = frozenset(PATTERNS[w] for w in words if w in PATTERNS)
             descriptors = frozenset(words) | colours | materials | patterns
-            self.objects[obj.id] = ObjectEntry(obj.id, obj.name, descriptors, colours, materials)
+            named_words = text_lemmas(obj.name.replace("_", " "))
+            caption_colours = [
+                COLOURS[w.lower()]
+                for w in obj.caption.replace(",", " ").split()
+                if w.lower() in COLOURS
+            ]
+            primary = frozenset(COLOURS[w] for w in named_words if w in COLOURS) or frozenset(
+                caption_colours[:1]
+            )
+            self.objects[obj.id] = ObjectEntry(
+                obj.id, obj.name, descriptors, colours, materials, primary, named_words
+            )
             self.descriptor_vocabulary |= descriptors
             for word in text_lemmas(obj.caption):
                 if word not in COLOURS and word not in MATERIALS and word not in SCAFFOLD:
@@ -266,14 +286,18 @@ class GraphIndex:
         return self.weak_object_keys.get(key, {}) if weak else {}
 
     def modifier_fit(self, oid: int, modifier: str) -> float:
-        """Return how well descriptor ``modifier`` fits object ``oid``: 1 yes, 0 no, -1 conflict.
+        """Return how well descriptor ``modifier`` fits object ``oid``: >0 yes, 0 no, -1 conflict.
 
         Colours and materials are exclusive attributes: an object described as blue conflicts
-        with "red"; a neighbouring colour ("navy" for blue) fits by half.
+        with "red"; a neighbouring colour ("navy" for blue) fits by half. A word of the object's
+        name, or its main colour, fits best (1.5): "the white mug" is ``white_mug_0`` rather than
+        a green mug with white dots.
         """
         entry = self.objects[oid]
         if modifier in COLOURS:
             colour = COLOURS[modifier]
+            if colour in entry.primary_colours:
+                return 1.5
             if colour in entry.colours:
                 return 1.0
             if entry.colours & COLOUR_FAMILY.get(colour, frozenset()):
@@ -287,6 +311,8 @@ class GraphIndex:
                 return 0.5
             return -1.0 if entry.materials else 0.0
         canonical = PATTERNS.get(modifier, modifier)
+        if modifier in entry.name_words:
+            return 1.5
         return 1.0 if canonical in entry.descriptors or modifier in entry.descriptors else 0.0
 
     def is_descriptor(self, word: str) -> bool:
@@ -324,34 +350,82 @@ class GraphIndex:
         required = not (len(key) == 1 and _is_modifier_word(key[0]))
         return Concept(text, tuple(alternatives.items()), required)
 
-    def phrase_concepts(self, lemmas: Sequence[str], texts: Sequence[str]) -> list[Concept]:
-        """Group adjacent lemmas into lexicon phrases ("make coffee"), then one concept each."""
+    def phrase_concepts(
+        self, lemmas: Sequence[str], texts: Sequence[str], fixed: Sequence[bool] | None = None
+    ) -> list[Concept]:
+        """Group adjacent lemmas into lexicon phrases ("make coffee"), then one concept each.
+
+        ``fixed`` marks lemmas that belong to an object mention ("phone" in "talk on the
+        phone"): they may complete a phrase but never make a concept of their own.
+        """
+        fixed = list(fixed) if fixed is not None else [False] * len(lemmas)
         concepts: list[Concept] = []
         i = 0
         while i < len(lemmas):
             for size in (3, 2):
                 window = lemmas[i : i + size]
-                if len(window) == size and frozenset(window) in _ACTIVITY_PHRASES:
+                if (
+                    len(window) == size
+                    and not all(fixed[i : i + size])
+                    and frozenset(window) in _ACTIVITY_PHRASES
+                ):
                     concepts.append(self.concept(window, " ".join(texts[i : i + size])))
                     i += size
                     break
             else:
-                concepts.append(self.concept([lemmas[i]], texts[i]))
+                if not fixed[i]:
+                    concepts.append(self.concept([lemmas[i]], texts[i]))
                 i += 1
         return concepts
+
+    def consumables(self, concepts: list[Concept], light: set[str]) -> list[Concept]:
+        """Read food and drink words as what they are: the thing consumed, not the activity.
+
+        "having a coffee" is drinking (the light verb "have" with a beverage); and in "drink
+        coffee" the beverage is soft: an event that says only "sips from the mug" does not
+        contradict it, while one that says "tea" does.
+        """
+        exact = [c.alternatives[0][0] for c in concepts]
+        has_verb = any(not (lem <= CONSUMABLES) for lem in exact)
+        out = list(concepts)
+        if not has_verb and light & {"have", "get", "grab"}:
+            for lem in exact:
+                if lem <= BEVERAGES:
+                    out.insert(0, self.concept(["drink"], "have"))
+                    break
+                if lem <= FOODS:
+                    out.insert(0, self.concept(["eat"], "have"))
+                    break
+            has_verb = len(out) > len(concepts)
+        if not has_verb:
+            return out
+        softened: list[Concept] = []
+        for concept in out:
+            lem = concept.alternatives[0][0]
+            if len(lem) == 1 and lem <= CONSUMABLES:
+                rivals = frozenset((BEVERAGES if lem <= BEVERAGES else FOODS) - lem)
+                softened.append(Concept(concept.text, concept.alternatives, True, rivals))
+            else:
+                softened.append(concept)
+        return softened
 
     def match_docs(self, concepts: Sequence[Concept]) -> dict[int, float]:
         """Return doc id → mean concept weight, for docs matching every required concept."""
         if not concepts:
             return {}
         per_concept: list[tuple[Concept, dict[int, float]]] = []
+        soft: list[tuple[dict[int, float], set[int]]] = []
         for concept in concepts:
             weights: dict[int, float] = {}
             for lemmas, weight in concept.alternatives:
-                docs = self._docs_with_all(lemmas)
-                for doc in docs:
+                for doc in self._docs_with_all(lemmas):
                     if weights.get(doc, 0.0) < weight:
                         weights[doc] = weight
+            if concept.rivals:
+                # soft: a document fits at half weight unless it names a rival
+                rival_docs = set().union(*(self.postings.get(r, set()) for r in concept.rivals))
+                soft.append((weights, rival_docs))
+                continue
             if not weights and not concept.required:
                 continue
             per_concept.append((concept, weights))
@@ -361,8 +435,13 @@ class GraphIndex:
         candidates = set(per_concept[0][1])
         for _, weights in per_concept[1:]:
             candidates &= weights.keys()
-        n = len(per_concept)
-        return {d: sum(w[d] for _, w in per_concept) / n for d in candidates}
+        for weights, rival_docs in soft:
+            candidates = {d for d in candidates if d in weights or d not in rival_docs}
+        n = len(per_concept) + len(soft)
+        return {
+            d: (sum(w[d] for _, w in per_concept) + sum(w.get(d, SOFT) for w, _ in soft)) / n
+            for d in candidates
+        }
 
     def _docs_with_all(self, lemmas: frozenset[str]) -> set[int]:
         sets = [self.postings.get(lem) for lem in lemmas]
@@ -406,6 +485,8 @@ class GraphIndex:
         counted = 0
         for concept in concepts:
             best = max((w for lem, w in concept.alternatives if lem <= words), default=0.0)
+            if best == 0.0 and concept.rivals and not (concept.rivals & words):
+                best = SOFT
             if best == 0.0:
                 if concept.required:
                     return 0.0

@@ -234,7 +234,7 @@ _FOCUS_NOUNS = frozenset(
         "done",
     ]
 )
-_TIME_META = frozenset(["start", "begin", "end", "finish", "stop", "last", "take"])
+_TIME_META = frozenset(["start", "begin", "end", "finish", "stop", "last"])
 """Verbs about an occasion's time, not its content: "when did the call start", "how long did it take"."""
 _TIME_FOCI = frozenset({"time", "interval", "duration", "since"})
 MOTION = frozenset(
@@ -257,8 +257,24 @@ MOTION = frozenset(
     ]
 )
 """Verbs that, with an object and a room, say only that the object came to be in the room."""
+_PHRASAL_AFTER = frozenset(["look", "go", "run", "chase", "name", "ask", "take", "come"])
 _HEAD_FILLERS = frozenset(
-    ["exact", "precise", "very", "most", "total", "overall", "whole", "entire", "combined", "approximate", "current", "present", "complete", "full"]
+    [
+        "exact",
+        "precise",
+        "very",
+        "most",
+        "total",
+        "overall",
+        "whole",
+        "entire",
+        "combined",
+        "approximate",
+        "current",
+        "present",
+        "complete",
+        "full",
+    ]
 )
 _PRONOUNS = frozenset(["it", "them", "they", "this", "that", "these", "those", "one", "ones"])
 _DETERMINERS = frozenset(
@@ -393,7 +409,9 @@ class Analyzer:
         relation, immediate, anchor_range = _find_relation(tokens, used, skip, focus)
         main_idx = [i for i in range(len(tokens)) if not used[i] and not _in(i, anchor_range)]
         drop = _TIME_META if focus.value in _TIME_FOCI else frozenset()
-        if focus.value in _TIME_FOCI and re.search(r"\b(?:it|that|this)\s+(?:take|took|takes)\b", norm):
+        if focus.value in _TIME_FOCI and re.search(
+            r"\b(?:it|that|this)\s+(?:take|took|takes)\b", norm
+        ):
             drop = drop | {"take"}  # "how long did it take to ...": time, not taking
         main = self._clause(tokens, main_idx, drop)
         anchor = None
@@ -423,9 +441,16 @@ class Analyzer:
                 # "what did I do after making coffee between 8 and 9?": the time places the anchor
                 main_time, anchor_time = TimeExpr(), time
         analysis = Analysis(
-            question, focus, default_modality, main_time, main, anchor, relation, immediate
+            question,
+            focus,
+            default_modality,
+            main_time,
+            main,
+            anchor=anchor,
+            relation=relation,
+            immediate=immediate,
+            anchor_time=anchor_time,
         )
-        analysis.anchor_time = anchor_time
         analysis.endpoint = (
             "end" if {"end", "finish", "stop", "ended", "finished", "stopped"} & words else "start"
         )
@@ -470,8 +495,14 @@ class Analyzer:
         # residual words → concepts
         residual_lemmas: list[str] = []
         residual_texts: list[str] = []
+        fixed: list[bool] = []  # a mention's head: may complete a phrase, never a concept alone
+        heads = {m.last for m in clause.mentions}
         for i in positions:
             if i in taken:
+                if i in heads and tokens[i].kind == "word":
+                    residual_lemmas.append(tokens[i].lemma)
+                    residual_texts.append(tokens[i].text)
+                    fixed.append(True)
                 continue
             tok = tokens[i]
             lem = tok.lemma
@@ -497,17 +528,27 @@ class Analyzer:
                 continue
             residual_lemmas.append(lem)
             residual_texts.append(tok.text)
-        concepts = index.phrase_concepts(residual_lemmas, residual_texts)
+            fixed.append(False)
+        concepts = index.phrase_concepts(residual_lemmas, residual_texts, fixed)
         kept: list[Concept] = []
+        light_words: set[str] = set()
         for concept in concepts:
             words = concept.text.split()
             if len(words) == 1 and (concept.alternatives[0][0] <= LIGHT_VERBS):
                 clause.light = True
+                light_words |= concept.alternatives[0][0]
                 continue
             if len(words) == 1 and concept.alternatives[0][0] <= STATE_WORDS:
                 kept.append(Concept(concept.text, concept.alternatives, required=False))
                 continue
             kept.append(concept)
+        if any(
+            (tokens[i].lemma == "have" and tokens[i].text != "have")
+            or tokens[i].text in ("have", "having")
+            for i in positions
+        ):
+            light_words.add("have")  # "had a coffee", "having lunch": "have" is a stop word
+        kept = index.consumables(kept, light_words)
         named = {lem for m in clause.mentions if m.head for lem in m.head}
         clause.concepts = [_discount(c, named) for c in kept]
         return clause
@@ -587,8 +628,11 @@ class Analyzer:
                 ):
                     continue  # "can" in "where can I find" is not a watering can
                 found = index.match_object_key(key)
-                if not found and size == 1 and _after_determiner(tokens, i, index) and not (
-                    i + 1 < len(tokens) and tokens[i + 1].is_content
+                if (
+                    not found
+                    and size == 1
+                    and _after_determiner(tokens, i, index)
+                    and not (i + 1 < len(tokens) and tokens[i + 1].is_content)
                 ):
                     # a caption word names an object only as the head of its noun phrase
                     found = index.match_object_key(key, weak=True)
@@ -768,7 +812,7 @@ def _discount(concept: Concept, named: set[str]) -> Concept:
         (lemmas, weight if k == 0 or not lemmas <= named else min(weight, _SUBSUMED))
         for k, (lemmas, weight) in enumerate(concept.alternatives)
     )
-    return Concept(concept.text, alternatives, concept.required)
+    return Concept(concept.text, alternatives, concept.required, concept.rivals)
 
 
 def _in(i: int, span: tuple[int, int] | None) -> bool:
@@ -791,7 +835,28 @@ def _after_determiner(tokens: list[Token], i: int, index: GraphIndex) -> bool:
 
 
 _SPATIAL_PREPOSITIONS = frozenset(
-    ["on", "onto", "in", "into", "at", "from", "under", "beneath", "below", "above", "over", "near", "beside", "by", "behind", "inside", "next", "off", "against", "across"]
+    [
+        "on",
+        "onto",
+        "in",
+        "into",
+        "at",
+        "from",
+        "under",
+        "beneath",
+        "below",
+        "above",
+        "over",
+        "near",
+        "beside",
+        "by",
+        "behind",
+        "inside",
+        "next",
+        "off",
+        "against",
+        "across",
+    ]
 )
 
 
@@ -1049,7 +1114,31 @@ def _focus_of(words: list[str], lemmas: list[str], info: dict[str, object]) -> F
 
 
 _AFTER_MAIN_DO = frozenset(
-    ["this", "that", "yesterday", "today", "tonight", "at", "in", "on", "after", "before", "during", "when", "while", "then", "next", "first", "last", "there", "here", "around", "between", "since", "until"]
+    [
+        "this",
+        "that",
+        "yesterday",
+        "today",
+        "tonight",
+        "at",
+        "in",
+        "on",
+        "after",
+        "before",
+        "during",
+        "when",
+        "while",
+        "then",
+        "next",
+        "first",
+        "last",
+        "there",
+        "here",
+        "around",
+        "between",
+        "since",
+        "until",
+    ]
 )
 
 
@@ -1097,6 +1186,8 @@ def _find_relation(
                 continue
             if i + size < n and tokens[i + size].text in _WH:
                 continue  # "during which time ...", "after what ...": part of the wh-phrase
+            if key == ("after",) and i > 0 and tokens[i - 1].lemma in _PHRASAL_AFTER:
+                continue  # "looking after the plant" is caring for it, not a time
             start = i + size
             end = start
             while end < n and tokens[end].text not in (",", "?", ";", ".", "!"):

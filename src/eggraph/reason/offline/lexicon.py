@@ -153,7 +153,28 @@ STOPWORDS: frozenset[str] = frozenset(
         "okay",
     ]
 ) | frozenset(
-    ["during", "before", "after", "since", "until", "till", "while", "within", "through", "across", "under", "between", "among", "toward", "towards", "behind", "beside", "near", "via", "per"]
+    [
+        "during",
+        "before",
+        "after",
+        "since",
+        "until",
+        "till",
+        "while",
+        "within",
+        "through",
+        "across",
+        "under",
+        "between",
+        "among",
+        "toward",
+        "towards",
+        "behind",
+        "beside",
+        "near",
+        "via",
+        "per",
+    ]
 )
 """Function words: never content, never part of an activity or object reference."""
 
@@ -603,7 +624,7 @@ ACTIVITY_GROUPS: tuple[frozenset[str], ...] = tuple(
         "call|phone call|talk on the phone|make a call|phone|ring|dial|answer the phone|take a call",
         "talk|chat|discuss|converse|conversation|meeting|meet",
         "put|place|set|leave|drop|set down|put down|place down|rest|deposit|put away|store",
-        "take|pick|pick up|grab|lift|remove|fetch|collect|get|retrieve|take away",
+        "take|pick|pick up|grab|lift|fetch|collect|get|retrieve",
         "move|carry|bring|relocate|transfer|transport|shift|take to|bring to",
         "open|unlock|open up",
         "close|shut|lock|close up",
@@ -613,10 +634,10 @@ ACTIVITY_GROUPS: tuple[frozenset[str], ...] = tuple(
         "empty|pour out|drain|tip out",
         "throw away|discard|dispose|get rid of|trash|bin|rubbish|garbage|waste|litter|toss|"
         "throw out|take out the trash|take out the rubbish|chuck|dump",
-        "take away|take out|carry away|carry out|remove|take along|walk off with|leave carrying|"
+        "take away|take out|carry away|carry out|remove|take along|leave carrying|"
         "take out of the room",
         "bring over|bring|fetch|deliver|bring in|carry in|hand over",
-        "water plant|water|give water|pour water|watering can|sprinkle",
+        "water plant|water|give water|pour water|watering can|sprinkle|look after plant|tend|care for plant",
         "watch|watch tv|television|tv|stream|video",
         "print|printer|copy|scan",
         "charge|plug|plug in|charger|recharge",
@@ -708,7 +729,65 @@ STATE_WORDS: frozenset[str] = frozenset(
 """Operational states (time-variant attributes V^i, §III) a yes/no question may ask about."""
 
 PARTICLES: frozenset[str] = frozenset(
-    ["up", "down", "out", "away", "back", "over", "off", "in", "on", "around", "along", "through", "aside", "together", "apart"]
+    [
+        "up",
+        "down",
+        "out",
+        "away",
+        "back",
+        "over",
+        "off",
+        "in",
+        "on",
+        "around",
+        "along",
+        "through",
+        "aside",
+        "together",
+        "apart",
+    ]
 )
 """Verb particles ("pick up", "bring over"): part of a phrase when the lexicon knows it,
 otherwise too weak to require of an event."""
+
+BEVERAGES: frozenset[str] = frozenset(
+    [
+        "coffee",
+        "tea",
+        "water",
+        "juice",
+        "milk",
+        "soda",
+        "beer",
+        "wine",
+        "espresso",
+        "cappuccino",
+        "latte",
+        "cocoa",
+        "smoothie",
+    ]
+)
+FOODS: frozenset[str] = frozenset(
+    [
+        "lunch",
+        "breakfast",
+        "dinner",
+        "snack",
+        "meal",
+        "food",
+        "sandwich",
+        "soup",
+        "fruit",
+        "apple",
+        "banana",
+        "cake",
+        "cookie",
+        "salad",
+        "bread",
+        "cereal",
+        "pizza",
+        "pasta",
+    ]
+)
+CONSUMABLES: frozenset[str] = BEVERAGES | FOODS
+"""What people eat and drink: the object of "drink"/"eat"/"have", soft unless contradicted."""
