@@ -12,7 +12,7 @@ from eggraph.errors import DatasetError
 from eggraph.graph import Pose
 from eggraph.perception.camera import CameraIntrinsics, load_camera
 from eggraph.perception.geometry import object_centre, quaternion_matrix, to_map
-from eggraph.perception.masks import bounding_box, rasterize, sample_pixels
+from eggraph.perception.masks import rasterize
 
 CAMERA = CameraIntrinsics(fx=100.0, fy=100.0, cx=80.0, cy=60.0, width=160, height=120)
 
@@ -111,23 +111,30 @@ def test_object_centre_needs_enough_points() -> None:
 
 def test_rasterize_fills_a_polygon_inclusive_of_its_vertices() -> None:
     mask = rasterize([[10, 20], [19, 20], [19, 29], [10, 29]], 160, 120)
-    assert mask.sum() == 100
-    assert bounding_box(mask) == (10, 20, 20, 30)
+    assert mask.area == 100
+    assert mask.bounds == (10, 20, 20, 30)
+    rows, cols = mask.pixels()
+    assert (rows.min(), rows.max(), cols.min(), cols.max()) == (20, 29, 10, 19)
 
 
-def test_sample_pixels_thins_large_masks_evenly_and_keeps_small_ones() -> None:
-    mask = np.zeros((120, 160), bool)
-    mask[10:110, 10:150] = True  # 14 000 pixels
-    rows, cols = sample_pixels(mask, limit=1000)
+def test_a_vertex_on_the_far_border_is_inside_the_image() -> None:
+    mask = rasterize([[150, 110], [160, 110], [160, 120], [150, 120]], 160, 120)
+    assert mask.bounds == (150, 110, 160, 120)
+    assert mask.area == 100
+
+
+def test_mask_pixels_thin_large_masks_evenly_and_keep_small_ones() -> None:
+    mask = rasterize([[10, 10], [149, 10], [149, 109], [10, 109]], 160, 120)  # 14 000 pixels
+    rows, cols = mask.pixels(limit=1000)
     assert 900 <= len(rows) <= 1000
     assert rows.min() < 15 and rows.max() > 105  # spread over the whole mask
-    assert mask[rows, cols].all()
-    assert len(sample_pixels(mask, limit=20_000)[0]) == 14_000
+    assert ((rows >= 10) & (rows < 110) & (cols >= 10) & (cols < 150)).all()
+    assert len(mask.pixels(limit=20_000)[0]) == 14_000
 
 
 def test_rasterize_takes_several_polygons() -> None:
     squares = [[[0, 0], [4, 0], [4, 4], [0, 4]], [[10, 10], [14, 10], [14, 14], [10, 14]]]
-    assert rasterize(squares, 160, 120).sum() == 50
+    assert rasterize(squares, 160, 120).area == 50
 
 
 @pytest.mark.parametrize(
@@ -145,7 +152,7 @@ def test_rasterize_takes_several_polygons() -> None:
 )
 def test_rasterize_refuses_bad_masks(polygon: list[object], message: str | None) -> None:
     if message is None:
-        assert rasterize(polygon, 160, 120).sum() in {1, 11}
+        assert rasterize(polygon, 160, 120).area in {1, 11}
         return
     with pytest.raises(DatasetError, match=message) as info:
         rasterize(polygon, 160, 120, field="objects_of_interest.mug.first_mask")

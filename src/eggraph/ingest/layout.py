@@ -36,8 +36,13 @@ from eggraph.errors import DatasetError
 from eggraph.graph import ObservationPose, Pose
 
 _Loader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
-"""libyaml's safe loader when PyYAML has it: event YAMLs are mostly mask polygons, and the
-pure-Python parser spends ~0.5 s on a dozen of them."""
+"""libyaml's safe loader when PyYAML has it (the pure-Python one is ~10× slower)."""
+
+_FLOW_NUMBERS = re.compile(r"\[[\[\]\d\s,.-]*\]")
+"""A flow sequence of plain decimal numbers and nested sequences: a mask polygon as YAML
+writes it (no exponents, signs or underscores, which YAML 1.1 and JSON read differently)."""
+
+_PLACEHOLDER = "__egg_flow_"
 
 CAMERA_FILE = "camera.yaml"
 SCENE_FILE = "scene.yaml"
@@ -134,6 +139,62 @@ def read_json_file(path: Path) -> Any:
         raise DatasetError(f"malformed JSON at line {err.lineno}: {err.msg}", file=path) from err
 
 
+def load_event_yaml(text: str) -> Any:
+    """Return the parsed event YAML ``text``, with mask polygons parsed as JSON.
+
+    An event YAML is mostly polygons (``[[97, 52], [97, 80], ...]``), and building Python
+    objects for them node by node is most of PyYAML's time even with libyaml (~50 ms for an
+    800×600 event). Number-only flow sequences are also valid JSON, so each is cut out, parsed by
+    ``json.loads``, and put back after the small remainder is parsed as YAML. Whenever a piece is
+    not valid JSON, the remainder does not parse, or a placeholder is not found exactly once as a
+    whole value, the whole text goes to PyYAML as it is: the result is what PyYAML returns.
+    """
+    pieces: list[Any] = []
+
+    def cut(match: re.Match[str]) -> str:
+        try:
+            pieces.append(json.loads(match.group(0)))
+        except ValueError:
+            raise _FastPathError from None
+        return f" {_PLACEHOLDER}{len(pieces) - 1}__ "
+
+    if _PLACEHOLDER in text:
+        return yaml.load(text, Loader=_Loader)
+    try:
+        data = yaml.load(_FLOW_NUMBERS.sub(cut, text), Loader=_Loader)
+        if not pieces:
+            return data
+        used: list[int] = []
+        result = _put_back(data, pieces, used)
+        if sorted(used) != list(range(len(pieces))):
+            raise _FastPathError
+        return result
+    except (_FastPathError, yaml.YAMLError):
+        return yaml.load(text, Loader=_Loader)
+
+
+class _FastPathError(Exception):
+    """The cut-out pieces cannot stand for what YAML would read: parse the text as a whole."""
+
+
+def _put_back(node: Any, pieces: list[Any], used: list[int]) -> Any:
+    """Return ``node`` with each placeholder replaced by its piece; a placeholder anywhere else
+    (inside a longer string, as a key: the sequence was in quotes or a block scalar) → fall back."""
+    if isinstance(node, dict):
+        if any(_PLACEHOLDER in str(key) for key in node):
+            raise _FastPathError
+        return {key: _put_back(value, pieces, used) for key, value in node.items()}
+    if isinstance(node, list):
+        return [_put_back(value, pieces, used) for value in node]
+    if isinstance(node, str) and _PLACEHOLDER in node:
+        match = re.fullmatch(rf"{_PLACEHOLDER}(\d+)__", node)
+        if match is None or int(match.group(1)) >= len(pieces):
+            raise _FastPathError
+        used.append(int(match.group(1)))
+        return pieces[used[-1]]
+    return node
+
+
 def parse_event_file(path: Path) -> tuple[EventFile, str]:
     """Return the validated event YAML at ``path`` and a digest of its bytes.
 
@@ -146,7 +207,9 @@ def parse_event_file(path: Path) -> tuple[EventFile, str]:
     except OSError as err:
         raise DatasetError(f"cannot read: {err.strerror or err}", file=path) from err
     try:
-        data = yaml.load(raw, Loader=_Loader)
+        data = load_event_yaml(raw.decode("utf-8"))
+    except UnicodeDecodeError as err:
+        raise DatasetError(f"not UTF-8 text: {err}", file=path) from err
     except yaml.YAMLError as err:
         raise DatasetError(f"not valid YAML: {err}".replace("\n", " "), file=path) from err
     if not isinstance(data, dict):

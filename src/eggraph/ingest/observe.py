@@ -37,7 +37,7 @@ from eggraph.ingest.layout import (
 from eggraph.perception.appearance import Appearance, appearance_of
 from eggraph.perception.camera import CameraIntrinsics, Pixels
 from eggraph.perception.geometry import object_centre, to_map
-from eggraph.perception.masks import bounding_box, rasterize, sample_pixels
+from eggraph.perception.masks import Mask, rasterize
 
 KEYFRAMES = 8
 """Colour frames of the clip handed to an event captioner (evenly spaced, first and last)."""
@@ -237,7 +237,7 @@ def _sight(
             frames.warnings.append(f"{path}: {err.field}: {err.message}")
             positions.append(None)
             continue
-        pixels = sample_pixels(mask)
+        pixels = mask.pixels()
         positions.append(_locate(frames, frame, pixels, odom, path, f"{prefix}.{which}_mask"))
         image = frames.colour_of(frame)
         if image is not None:
@@ -276,11 +276,11 @@ def _locate(
     return centre
 
 
-def _crop(image: npt.NDArray[np.uint8], mask: npt.NDArray[np.bool_]) -> npt.NDArray[np.uint8]:
+def _crop(image: npt.NDArray[np.uint8], mask: Mask) -> npt.NDArray[np.uint8]:
     """Return the BGR crop around ``mask`` with ``VIEW_MARGIN`` of context on each side."""
-    x0, y0, x1, y1 = bounding_box(mask)
+    x0, y0, x1, y1 = mask.bounds
     mx, my = int((x1 - x0) * VIEW_MARGIN), int((y1 - y0) * VIEW_MARGIN)
-    h, w = mask.shape
+    h, w = image.shape[:2]
     return image[max(0, y0 - my) : min(h, y1 + my), max(0, x0 - mx) : min(w, x1 + mx)].copy()
 
 

@@ -9,6 +9,7 @@ is refused here with a message, not carried on as an empty point cloud.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import Any
 
 import cv2
@@ -16,8 +17,13 @@ import numpy as np
 import numpy.typing as npt
 
 from eggraph.errors import DatasetError
+from eggraph.perception.camera import Pixels
 
 BoolArray = npt.NDArray[np.bool_]
+
+MAX_PIXELS = 20_000
+"""Masked pixels measured per object and frame at most: a table at 800×600 covers 10^5, and its
+extent percentiles and colour histogram are as good from an even fifth of them."""
 
 
 def polygons_of(raw: Any, *, field: str = "mask") -> list[npt.NDArray[np.int32]]:
@@ -49,8 +55,42 @@ def polygons_of(raw: Any, *, field: str = "mask") -> list[npt.NDArray[np.int32]]
     return polygons
 
 
-def rasterize(raw: Any, width: int, height: int, *, field: str = "mask") -> BoolArray:
-    """Return the (height, width) boolean mask of the polygon(s) ``raw`` (§V-A).
+@dataclass(frozen=True)
+class Mask:
+    """A rasterized instance mask, kept as the filled box around its polygons.
+
+    ``box`` is the boolean mask of the pixel rectangle whose top-left pixel is (``x0``, ``y0``):
+    an object covers a small part of an 800×600 frame, so working in its box keeps every later
+    step (pixel lists, crops) proportional to the object, not to the frame.
+    """
+
+    box: BoolArray
+    x0: int
+    y0: int
+
+    @property
+    def area(self) -> int:
+        """Return the number of masked pixels."""
+        return int(np.count_nonzero(self.box))
+
+    @property
+    def bounds(self) -> tuple[int, int, int, int]:
+        """Return (x0, y0, x1, y1), the half-open pixel box of the mask in the frame."""
+        height, width = self.box.shape
+        return self.x0, self.y0, self.x0 + width, self.y0 + height
+
+    def pixels(self, limit: int = MAX_PIXELS) -> Pixels:
+        """Return frame (rows, columns) of the masked pixels, every k-th in raster order if over
+        ``limit`` — a deterministic sample spread evenly over the mask."""
+        rows, cols = np.nonzero(self.box)
+        step = -(-len(rows) // limit)
+        if step > 1:
+            rows, cols = rows[::step], cols[::step]
+        return rows + self.y0, cols + self.x0
+
+
+def rasterize(raw: Any, width: int, height: int, *, field: str = "mask") -> Mask:
+    """Return the ``Mask`` of the polygon(s) ``raw`` in a ``width`` × ``height`` frame (§V-A).
 
     Every vertex must lie in the image, ``0 <= x <= width`` and ``0 <= y <= height`` (a vertex
     on the far border is common in segmenter output). The filled area must cover at least one
@@ -58,41 +98,18 @@ def rasterize(raw: Any, width: int, height: int, *, field: str = "mask") -> Bool
     means the mask belongs to another camera or frame, and its depth would be meaningless.
     """
     polygons = polygons_of(raw, field=field)
-    for poly in polygons:
-        xs, ys = poly[:, 0], poly[:, 1]
-        if xs.min() < 0 or ys.min() < 0 or xs.max() > width or ys.max() > height:
-            raise DatasetError(
-                f"mask vertex outside the {width}x{height} image "
-                f"(x in [{xs.min()}, {xs.max()}], y in [{ys.min()}, {ys.max()}])",
-                field=field,
-            )
-    canvas = np.zeros((height, width), dtype=np.uint8)
-    cv2.fillPoly(canvas, polygons, 1)
-    mask = canvas.astype(bool)
-    if not mask.any():
+    points = np.vstack(polygons)
+    xs, ys = points[:, 0], points[:, 1]
+    if xs.min() < 0 or ys.min() < 0 or xs.max() > width or ys.max() > height:
+        raise DatasetError(
+            f"mask vertex outside the {width}x{height} image "
+            f"(x in [{xs.min()}, {xs.max()}], y in [{ys.min()}, {ys.max()}])",
+            field=field,
+        )
+    x0, y0 = int(xs.min()), int(ys.min())
+    x1, y1 = min(int(xs.max()), width - 1) + 1, min(int(ys.max()), height - 1) + 1
+    canvas = np.zeros((max(1, y1 - y0), max(1, x1 - x0)), dtype=np.uint8)
+    cv2.fillPoly(canvas, [p - (x0, y0) for p in polygons], 1)
+    if not canvas.any():
         raise DatasetError("mask covers no pixel", field=field)
-    return mask
-
-
-def bounding_box(mask: BoolArray) -> tuple[int, int, int, int]:
-    """Return (x0, y0, x1, y1), the half-open pixel box around a non-empty mask."""
-    rows = np.flatnonzero(mask.any(axis=1))
-    cols = np.flatnonzero(mask.any(axis=0))
-    return int(cols[0]), int(rows[0]), int(cols[-1]) + 1, int(rows[-1]) + 1
-
-
-MAX_PIXELS = 20_000
-"""Masked pixels measured per object and frame at most: a table at 800×600 covers 10^5, and its
-extent percentiles and colour histogram are as good from an even fifth of them."""
-
-
-def sample_pixels(
-    mask: BoolArray, limit: int = MAX_PIXELS
-) -> tuple[npt.NDArray[np.intp], npt.NDArray[np.intp]]:
-    """Return (rows, columns) of the masked pixels, every k-th in raster order if over ``limit``.
-
-    The stride is deterministic (same input, same sample) and spreads the sample evenly.
-    """
-    rows, cols = np.nonzero(mask)
-    step = -(-len(rows) // limit)
-    return (rows[::step], cols[::step]) if step > 1 else (rows, cols)
+    return Mask(canvas.astype(bool), x0, y0)
