@@ -75,6 +75,8 @@ class OfflineAnswerer:
         graph = view.graph
         analysis = coerce_focus(self.engine.analysis(graph, question, now), modality)
         index = self.engine.index(graph)
+        if analysis.vacuous:
+            return Answer.unknown(modality, "the question names nothing the graph could answer")
         try:
             result = _Solver(analysis, view, index, now, modality).solve()
         except _UnanswerableError as reason:
@@ -156,6 +158,7 @@ class _Solver:
             window=self.window(),
             target=a.target,
         )
+        scores = {e: v for e, v in scores.items() if self.graph.events[e].start <= self.now}
         if a.main.concepts and scores:
             # a paraphrase that only repeats a named object is weak evidence beside an exact word
             floor = max(scores.values()) - _SCORE_TIER
@@ -188,7 +191,11 @@ class _Solver:
     def _relate(self, events: list[EventNode]) -> list[EventNode]:
         a = self.a
         anchors = sorted(
-            (self.graph.events[e] for e in anchor_events(a, self.view, self.index)),
+            (
+                self.graph.events[e]
+                for e in anchor_events(a, self.view, self.index)
+                if self.graph.events[e].start <= self.now
+            ),
             key=lambda e: (e.start, e.id),
         )
         if not anchors:

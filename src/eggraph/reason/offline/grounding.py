@@ -161,6 +161,7 @@ class GraphIndex:
         self.max_key_len = max((len(k) for k in (*self.room_keys, *self.object_keys)), default=1)
         durations = [e.end - e.start for e in graph.events.values()]
         self.longest_event = max(durations, default=0)
+        self.latest_end = max((e.end for e in graph.events.values()), default=-1)
 
     @staticmethod
     def _signature(graph: EventGroundingGraph) -> tuple[int, ...]:

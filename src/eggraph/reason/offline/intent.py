@@ -368,6 +368,11 @@ class Analysis:
     notes: list[str] = field(default_factory=list)
 
     @property
+    def vacuous(self) -> bool:
+        """Return whether the question holds no word the graph or a question form could use."""
+        return not any(t.kind in ("word", "name") for t in tokenize(normalize(self.question)))
+
+    @property
     def landmarks(self) -> list[Mention]:
         """Return the object mentions other than the target (constraints on events)."""
         return [m for m in self.main.mentions if m is not self.target and not m.generic]

@@ -53,6 +53,10 @@ class OfflinePlanner:
                 if start is not None and end is not None and end < start:
                     start, end = end, start
                 window = TimeWindow(start, end)
+        if index.latest_end > now and (window is None or window.end is None or window.end > now):
+            # the memory as of ``now``: what happened later has not been observed yet
+            start = window.start if window is not None else None
+            window = TimeWindow(start if start is None or start <= now else now, now)
         rooms = constraint_rooms(analysis)
         return window, (frozenset(rooms) if rooms else None)
 
