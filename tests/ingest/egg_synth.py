@@ -43,11 +43,14 @@ class Square:
     v: int
     size: int = 20
     depth: float = 2.0
+    seen_width: int | None = None
 
     def polygon(self) -> list[list[int]]:
+        """Return the mask: the whole square, or its left ``seen_width`` columns (the rest hidden)."""
+        right = (self.seen_width or self.size) - 1
         last = self.size - 1
         u, v = self.u, self.v
-        return [[u, v], [u + last, v], [u + last, v + last], [u, v + last]]
+        return [[u, v], [u + right, v], [u + right, v + last], [u, v + last]]
 
     def position(self, camera_xy: tuple[float, float]) -> Vec3:
         cu = self.u + (self.size - 1) / 2

@@ -50,6 +50,32 @@ def test_positions_are_the_back_projected_mask_centres(tmp_path: Path) -> None:
     mug = report.graph.object_named("red_mug_0")
     assert len(mug.positions) == 6
     assert [p.t for p in mug.positions] == sorted(p.t for p in mug.positions)
+    expected = [
+        p
+        for r in report.sightings
+        if r.label == "red_mug_0"
+        for p in ds.expected[(r.event, r.label)]
+    ]
+    assert all(
+        math.dist(p.position, e) < 1e-6 for p, e in zip(mug.positions, expected, strict=True)
+    )
+
+
+def test_views_of_an_object_that_stayed_put_are_fused(tmp_path: Path) -> None:
+    """A desk half hidden in one event and whole in the next: both events place it whole."""
+    ds = SynthDataset(tmp_path)
+    half = Square("desk", "desk", WHITE, 40, 30, size=60, seen_width=30)
+    whole = Square("desk", "desk", WHITE, 40, 30, size=60)
+    key, _ = ds.event(1, "office", [half])
+    ds.event(1, "office", [whole])
+    report = build_graph(tmp_path, progress=False)
+    true_centre = ds.expected[(key, "desk")][0]
+    half_view = report.sightings[0].first
+    assert half_view is not None and math.dist(half_view, true_centre) > 0.25  # what it saw
+    desk = report.graph.object_named("desk")
+    assert len(desk.positions) == 4
+    assert all(math.dist(p.position, true_centre) < 1e-6 for p in desk.positions)
+    assert desk.attributes["placement"]["since"] == desk.positions[0].t
 
 
 def test_events_rooms_roles_and_captions(tmp_path: Path) -> None:

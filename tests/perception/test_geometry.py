@@ -11,7 +11,7 @@ import pytest
 from eggraph.errors import DatasetError
 from eggraph.graph import Pose
 from eggraph.perception.camera import CameraIntrinsics, load_camera
-from eggraph.perception.geometry import object_centre, quaternion_matrix, to_map
+from eggraph.perception.geometry import Extent, quaternion_matrix, to_map, visible_extent
 from eggraph.perception.masks import rasterize
 
 CAMERA = CameraIntrinsics(fx=100.0, fy=100.0, cx=80.0, cy=60.0, width=160, height=120)
@@ -69,17 +69,18 @@ def test_backproject_refuses_a_depth_of_the_wrong_shape() -> None:
         CAMERA.backproject(np.ones((10, 10), np.float32), np.nonzero(np.ones((10, 10), bool)))
 
 
-def test_object_centre_is_the_middle_of_the_body_without_background_and_flying_pixels() -> None:
+def test_visible_extent_is_the_middle_of_the_body_without_background_and_flying_pixels() -> None:
     rng = np.random.default_rng(0)
     body = rng.uniform([0.9, 1.9, 0.7], [1.1, 2.1, 0.9], size=(2000, 3))
     background = rng.normal([4.0, 2.0, 0.8], 0.02, size=(60, 3))  # mask bled onto a far wall
     flying = rng.uniform(-5, 5, size=(10, 3))
-    centre = object_centre(np.vstack([body, background, flying]))
-    assert centre is not None
+    extent = visible_extent(np.vstack([body, background, flying]))
+    assert extent is not None
+    centre = extent.centre
     assert math.dist(centre, (1.0, 2.0, 0.8)) < 0.005
 
 
-def test_object_centre_finds_a_mug_seen_from_above_not_its_near_side() -> None:
+def test_visible_extent_finds_a_mug_seen_from_above_not_its_near_side() -> None:
     """A mug (r = 4 cm) below the camera: its top disc and near side are in view."""
     rng = np.random.default_rng(1)
     angle = rng.uniform(np.pi / 2, 3 * np.pi / 2, 600)  # the half of the side facing -x
@@ -91,22 +92,38 @@ def test_object_centre_finds_a_mug_seen_from_above_not_its_near_side() -> None:
         (1.0 + radius * np.cos(turn), 2.0 + radius * np.sin(turn), np.full(300, 0.9))
     )
     points = np.vstack([side, top])
-    centre = object_centre(points)
-    assert centre is not None
+    extent = visible_extent(points)
+    assert extent is not None
+    centre = extent.centre
     assert math.dist(centre, (1.0, 2.0, 0.85)) < 0.004
     assert math.dist(np.median(points, axis=0), (1.0, 2.0, 0.85)) > 0.02  # a plain median's error
 
 
-def test_object_centre_of_a_table_top_is_its_middle() -> None:
+def test_visible_extent_of_a_table_top_is_its_middle() -> None:
     """A table top seen from above: the middle of what is in view."""
     u, v = np.meshgrid(np.linspace(0, 1.2, 60), np.linspace(0, 0.8, 40))
     points = np.column_stack((u.ravel(), v.ravel(), np.full(u.size, 0.75)))
-    centre = object_centre(points)
-    assert centre == pytest.approx((0.6, 0.4, 0.75), abs=0.01)
+    extent = visible_extent(points)
+    assert extent is not None
+    assert extent.centre == pytest.approx((0.6, 0.4, 0.75), abs=0.01)
 
 
-def test_object_centre_needs_enough_points() -> None:
-    assert object_centre(np.ones((3, 3))) is None
+def test_visible_extent_needs_enough_points() -> None:
+    assert visible_extent(np.ones((3, 3))) is None
+
+
+def test_extents_overlap_when_one_view_lies_within_another_and_not_after_a_move() -> None:
+    desk = Extent((0.0, 0.0, 0.0), (1.5, 0.7, 0.75))
+    cut_view = Extent((0.1, 0.0, 0.33), (1.5, 0.7, 0.75))  # legs cut by the image border
+    assert desk.overlap(cut_view) == pytest.approx(1.0)
+    assert desk.union(cut_view) == desk
+    mug = Extent((1.0, 2.0, 0.75), (1.084, 2.084, 0.845))
+    slid = Extent((1.06, 2.0, 0.75), (1.144, 2.084, 0.845))  # moved 6 cm: most of it elsewhere
+    assert mug.overlap(slid) < 0.5
+    phone = Extent((0.0, 0.0, 0.750), (0.075, 0.155, 0.760))
+    again = Extent((0.002, 0.001, 0.753), (0.077, 0.156, 0.763))  # 3 mm of depth noise
+    assert phone.overlap(again) > 0.9
+    assert mug.union(slid).centre == pytest.approx((1.072, 2.042, 0.7975))
 
 
 def test_rasterize_fills_a_polygon_inclusive_of_its_vertices() -> None:

@@ -6,7 +6,9 @@ them into a graph, new or given (``--append``):
 - an event node n^E_T with T from its first and last frame timestamps, the observation poses
   p_T and their mean camera position, the summary s_T, and the location room (§IV-A);
 - per involved object, chosen by re-identification, the position at the first and last frame
-  appended to its history V^i, and an event edge carrying its role d^i_T;
+  appended to its history V^i — views of an object that has not moved are fused, so partial
+  views (cut by the image border, seen from one side) are completed by the others — and an
+  event edge carrying its role d^i_T;
 - a room node per labelled location, at the mean camera position of the observations made there;
 - room → object inclusion edges e^S with intervals: an object is in a room from when it is
   observed there until it is observed elsewhere (the open edge is closed then);
@@ -24,10 +26,12 @@ import math
 import os
 import threading
 import time
+from bisect import bisect_left
 from collections.abc import Mapping
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
@@ -36,7 +40,7 @@ from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, T
 
 from eggraph.clock import zone
 from eggraph.errors import DatasetError, EggError
-from eggraph.graph import EventGroundingGraph, ObjectNode, RoomNode, Vec3
+from eggraph.graph import EventGroundingGraph, ObjectNode, PositionSample, RoomNode, Vec3
 from eggraph.ingest.layout import CAMERA_FILE, FrameOdometry, discover, parse_odometry
 from eggraph.ingest.observe import EventObservation, Sighting, observe_event
 from eggraph.ingest.records import RECORDS_FILE, read_records
@@ -50,10 +54,17 @@ from eggraph.perception.captioning import (
     ObjectCaptionRequest,
     get_captioners,
 )
+from eggraph.perception.geometry import Extent
 from eggraph.perception.reid import ReIdentifier, Track, get_reid
 
 MAX_VIEWS = 4
 """Views of an object (largest crops) kept for its caption (§V-A: multiple perspectives)."""
+
+SAME_PLACE = 0.5
+"""Overlap (``Extent.overlap``) from which a view shows an object where it already was."""
+
+PLACEMENT = "placement"
+"""``object.attributes`` key of the object's current placement (fused extent, since when)."""
 
 INGESTED = "ingested"
 """``graph.attributes`` key of the build bookkeeping: ``{"events": {digest: key}}``."""
@@ -223,6 +234,28 @@ def _observe_all(
 
 
 @dataclass
+class _Placement:
+    """Where an object has stayed since ``since`` (ns): the union of its visible extents."""
+
+    extent: Extent
+    since: int
+
+    def to_json(self) -> dict[str, Any]:
+        return {"lo": list(self.extent.lo), "hi": list(self.extent.hi), "since": self.since}
+
+    @staticmethod
+    def from_json(data: dict[str, Any]) -> _Placement | None:
+        try:
+            lo, hi = (tuple(float(v) for v in data[k]) for k in ("lo", "hi"))
+            since = int(data["since"])
+        except (KeyError, TypeError, ValueError):
+            return None
+        if len(lo) != 3 or len(hi) != 3:
+            return None
+        return _Placement(Extent((lo[0], lo[1], lo[2]), (hi[0], hi[1], hi[2])), since)
+
+
+@dataclass
 class _ObjectViews:
     """Views and first facts of an object created in this build, for its caption."""
 
@@ -251,6 +284,7 @@ class _Assembler:
         self.new_objects: dict[int, _ObjectViews] = {}
         self.touched: set[int] = set()
         self.room_poses: dict[int, list[Vec3]] = {}
+        self.placements: dict[int, _Placement] = {}
 
     def add(self, obs: EventObservation) -> None:
         """Add one measured event: objects, positions, room, event node and edges."""
@@ -311,9 +345,17 @@ class _Assembler:
 
     def _record(self, s: Sighting, obj: ObjectNode, room: RoomNode, obs: EventObservation) -> None:
         """Append the sighting's positions, update re-id state, and the room inclusion edge."""
-        for t, position in ((s.first_t, s.first), (s.last_t, s.last)):
-            if position is not None:
+        for t, position, extent in (
+            (s.first_t, s.first, s.first_extent),
+            (s.last_t, s.last, s.last_extent),
+        ):
+            if position is None:
+                continue
+            if extent is None or (obj.positions and t < obj.positions[-1].t):
                 obj.add_position(t, position)
+                self.placements.pop(obj.id, None)
+            else:
+                self._place(obj, t, extent)
         track = self.tracks[obj.id]
         if s.appearance is not None:
             track.appearance = (
@@ -332,6 +374,38 @@ class _Assembler:
         self.report.sightings.append(
             SightingRecord(obs.key, s.label, obj.id, obj.name, s.first_t, s.first, s.last_t, s.last)
         )
+
+    def _place(self, obj: ObjectNode, t: int, extent: Extent) -> None:
+        """Add the position seen at ``t``, fusing it with the views of the same placement.
+
+        A view whose extent lies mostly within the object's current placement (``SAME_PLACE``)
+        shows the object where it was: the placement's extent grows to hold both and every
+        position sample since the placement began moves to the new centre — a desk cut by the
+        image border in one view and whole in another ends up at its true centre in both. A view
+        elsewhere starts a new placement (the object moved).
+        """
+        current = self._placement(obj)
+        if current is None or current.extent.overlap(extent) < SAME_PLACE:
+            self.placements[obj.id] = _Placement(extent, t)
+            obj.add_position(t, extent.centre)
+            return
+        fused = current.extent.union(extent)
+        if fused != current.extent:
+            centre = fused.centre
+            first = bisect_left(obj.positions, current.since, key=lambda p: p.t)
+            for i in range(first, len(obj.positions)):
+                obj.positions[i] = PositionSample(obj.positions[i].t, centre)
+            current.extent = fused
+        obj.add_position(t, current.extent.centre)
+
+    def _placement(self, obj: ObjectNode) -> _Placement | None:
+        if obj.id not in self.placements:
+            stored = obj.attributes.get(PLACEMENT)
+            found = _Placement.from_json(stored) if isinstance(stored, dict) else None
+            if found is None:
+                return None
+            self.placements[obj.id] = found
+        return self.placements[obj.id]
 
     def _include(self, obj: ObjectNode, room: RoomNode, t: int, key: str) -> None:
         """Keep e^S(room, obj): open it when the object is seen in a new room, close the old."""
@@ -376,9 +450,15 @@ class _Assembler:
                 )
             )
         for object_id in self.touched:
+            attributes = self.graph.objects[object_id].attributes
             appearance = self.tracks[object_id].appearance
             if appearance is not None:
-                self.graph.objects[object_id].attributes["appearance"] = appearance.to_json()
+                attributes["appearance"] = appearance.to_json()
+            placement = self.placements.get(object_id)
+            if placement is not None:
+                attributes[PLACEMENT] = placement.to_json()
+            else:
+                attributes.pop(PLACEMENT, None)
 
 
 def _track_of(obj: ObjectNode) -> Track:

@@ -36,7 +36,7 @@ from eggraph.ingest.layout import (
 )
 from eggraph.perception.appearance import Appearance, appearance_of
 from eggraph.perception.camera import CameraIntrinsics, Pixels
-from eggraph.perception.geometry import object_centre, to_map
+from eggraph.perception.geometry import Extent, to_map, visible_extent
 from eggraph.perception.masks import Mask, rasterize
 
 KEYFRAMES = 8
@@ -55,7 +55,8 @@ class Sighting:
     ``label`` is the name the dataset gives it (an identity only under ``--reid name``); ``role``
     the dataset's description of its part in the event ("" when none); ``views`` BGR crops around
     its masks, for an object captioner; ``first``/``last`` are None when that frame's geometry
-    could not be recovered.
+    could not be recovered. ``first_extent``/``last_extent`` are the visible boxes the positions
+    are the centres of (None for records, whose positions come measured).
     """
 
     label: str
@@ -67,6 +68,8 @@ class Sighting:
     last: Vec3 | None
     appearance: Appearance | None
     views: tuple[npt.NDArray[np.uint8], ...] = ()
+    first_extent: Extent | None = None
+    last_extent: Extent | None = None
 
     @property
     def located(self) -> bool:
@@ -219,7 +222,7 @@ def _sight(
     """Measure one object of interest at its first and last frame."""
     obj = spec.objects_of_interest[name]
     prefix = f"objects_of_interest.{name}"
-    positions: list[Vec3 | None] = []
+    extents: list[Extent | None] = []
     appearance: Appearance | None = None
     views: list[npt.NDArray[np.uint8]] = []
     times = []
@@ -235,10 +238,10 @@ def _sight(
             )
         except EggError as err:
             frames.warnings.append(f"{path}: {err.field}: {err.message}")
-            positions.append(None)
+            extents.append(None)
             continue
         pixels = mask.pixels()
-        positions.append(_locate(frames, frame, pixels, odom, path, f"{prefix}.{which}_mask"))
+        extents.append(_locate(frames, frame, pixels, odom, path, f"{prefix}.{which}_mask"))
         image = frames.colour_of(frame)
         if image is not None:
             seen = appearance_of(image, pixels)
@@ -250,30 +253,32 @@ def _sight(
         role=obj.description,
         first_t=times[0],
         last_t=times[1],
-        first=positions[0],
-        last=positions[1],
+        first=extents[0].centre if extents[0] else None,
+        last=extents[1].centre if extents[1] else None,
         appearance=appearance,
         views=tuple(views),
+        first_extent=extents[0],
+        last_extent=extents[1],
     )
 
 
 def _locate(
     frames: _Frames, frame: int, pixels: Pixels, odom: FrameOdometry, path: Path, key: str
-) -> Vec3 | None:
-    """Return the map-frame centre of the valid depth at ``pixels`` in ``frame``, or None (warned)."""
+) -> Extent | None:
+    """Return the map-frame extent of the valid depth at ``pixels`` in ``frame``, or None (warned)."""
     try:
         depth = frames.depth_of(frame)
     except EggError as err:
         frames.warnings.append(err.one_line())
         return None
     points = frames.camera.backproject(depth, pixels)
-    centre = object_centre(to_map(points, odom.camera))
-    if centre is None:
+    extent = visible_extent(to_map(points, odom.camera))
+    if extent is None:
         frames.warnings.append(
             f"{path}: {key}: only {len(points)} of {len(pixels[0])} masked pixels have valid "
             f"depth in {depth_frame(frames.image_dir, frame).name} (zero or NaN depth)"
         )
-    return centre
+    return extent
 
 
 def _crop(image: npt.NDArray[np.uint8], mask: Mask) -> npt.NDArray[np.uint8]:

@@ -56,7 +56,11 @@ class BuildScore:
 
 
 def score_build(report: BuildReport, truth_path: str | Path) -> BuildScore:
-    """Compare ``report``'s sightings with the truth log at ``truth_path`` (a file or its folder)."""
+    """Compare ``report``'s sightings with the truth log at ``truth_path`` (a file or its folder).
+
+    Positions are read from the graph (after fusing the views of objects that stayed put), at
+    each sighting's first and last frame time.
+    """
     path = Path(truth_path)
     if path.is_dir():
         path = path / "truth.json"
@@ -93,13 +97,14 @@ def score_build(report: BuildReport, truth_path: str | Path) -> BuildScore:
             unmatched += 1
             continue
         pairs.append((s.label, s.object_id))
-        for measured, real in ((s.first, true[0]), (s.last, true[1])):
+        history = {p.t: p.position for p in report.graph.objects[s.object_id].positions}
+        for t, measured, real in ((s.first_t, s.first, true[0]), (s.last_t, s.last, true[1])):
             if measured is None:
                 continue
             if real is None:
                 incomparable += 1
                 continue
-            error = math.dist(measured, real)
+            error = math.dist(history.get(t, measured), real)
             errors.append(error)
             by_class.setdefault(classes.get(s.label, "?"), []).append(error)
     precision, recall = _pairwise(pairs)
