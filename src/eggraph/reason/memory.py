@@ -97,11 +97,16 @@ class Memory:
         self._detect = base.modality_detector or _default_detector()
         self.options = options
         self.last_result: StagedResult | None = None
+        self._last_seen: tuple[tuple[int, int, int], int | None] | None = None
 
     def now_of(self, now: int | str | datetime | None) -> int:
         """Return ``now`` in ns: as given, or the graph's last observation, or the clock."""
         if now is None:
-            last = self.graph.last_observation()
+            graph = self.graph
+            key = (len(graph.events), len(graph.objects), len(graph.event_edges))
+            if self._last_seen is None or self._last_seen[0] != key:
+                self._last_seen = (key, graph.last_observation())
+            last = self._last_seen[1]
             return last if last is not None else time_ns()
         return coerce_time(now, self.graph.timezone, field="now")
 

@@ -14,7 +14,9 @@ Every match returns the ids of nodes that exist; nothing here can invent a node 
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterable, Sequence
+import heapq
+from bisect import bisect_left, bisect_right
+from collections.abc import Callable, Collection, Iterable, Iterator, Sequence
 from dataclasses import dataclass, field
 from functools import lru_cache
 from math import log
@@ -157,6 +159,11 @@ class GraphIndex:
         self._build_rooms()
         self._build_objects()
         self._build_events()
+        for events in self.events_of_doc:
+            events.sort(key=lambda ev: (graph.events[ev].start, ev))
+        self.starts_of_doc: list[list[int]] = [
+            [graph.events[ev].start for ev in events] for events in self.events_of_doc
+        ]
         self.vocabulary: list[str] = sorted(self.postings)
         self.max_key_len = max((len(k) for k in (*self.room_keys, *self.object_keys)), default=1)
         durations = [e.end - e.start for e in graph.events.values()]
@@ -455,13 +462,13 @@ class GraphIndex:
         return out
 
     def match_events(
-        self, concepts: Sequence[Concept], within: Iterable[int] | None = None
+        self, concepts: Sequence[Concept], within: Collection[int] | Iterable[int] | None = None
     ) -> EventMatch:
         """Return the events (restricted to ``within`` when given) matching every concept."""
         docs = self.match_docs(concepts)
         scores: dict[int, float] = {}
         if within is not None:
-            allowed = within if isinstance(within, (set, frozenset)) else set(within)
+            allowed = within if isinstance(within, Collection) else set(within)
             total = sum(len(self.events_of_doc[d]) for d in docs)
             if total > len(allowed):
                 for ev in allowed:
@@ -478,6 +485,26 @@ class GraphIndex:
             for ev in self.events_of_doc[doc]:
                 scores[ev] = score
         return EventMatch(scores)
+
+    def events_in_order(
+        self, docs: Iterable[int], *, latest_first: bool, start: int | None, end: int | None
+    ) -> Iterator[int]:
+        """Yield the events of ``docs`` starting within [start, end], by start time.
+
+        A lazy merge of the docs' time-sorted event lists: the first or last occasion of an
+        activity costs O(docs · log n), not a pass over every matching event.
+        """
+        runs: list[Iterator[tuple[int, int]]] = []
+        for doc in docs:
+            starts = self.starts_of_doc[doc]
+            events = self.events_of_doc[doc]
+            lo = 0 if start is None else bisect_left(starts, start)
+            hi = len(starts) if end is None else bisect_right(starts, end)
+            if lo >= hi:
+                continue
+            runs.append(_run(starts, events, lo, hi, latest_first))
+        for _, event in heapq.merge(*runs):
+            yield event
 
     def text_matches(self, concepts: Sequence[Concept], text: str) -> float:
         """Return the mean weight with which ``text`` (a role, a summary) matches ``concepts``."""
@@ -499,6 +526,18 @@ class GraphIndex:
     def idf(self, lemma: str) -> float:
         """Return log(1 + docs / (1 + docs containing ``lemma``))."""
         return log(1 + len(self.docs) / (1 + len(self.postings.get(lemma, ()))))
+
+
+def _run(
+    starts: list[int], events: list[int], lo: int, hi: int, latest_first: bool
+) -> Iterator[tuple[int, int]]:
+    """Yield (sort key, event) of ``events[lo:hi]`` forwards, or backwards by negated start."""
+    if latest_first:
+        for i in range(hi - 1, lo - 1, -1):
+            yield -starts[i], events[i]
+    else:
+        for i in range(lo, hi):
+            yield starts[i], events[i]
 
 
 def _known_elsewhere(

@@ -16,8 +16,14 @@ from __future__ import annotations
 from eggraph.graph import EventGroundingGraph, View
 from eggraph.prune import TimeWindow
 from eggraph.reason.offline.engine import OfflineEngine
-from eggraph.reason.offline.intent import Analysis
-from eggraph.reason.offline.selection import anchor_events, constraint_rooms
+from eggraph.reason.offline.intent import Analysis, Focus
+from eggraph.reason.offline.selection import (
+    anchor_events,
+    best_candidates,
+    constraint_rooms,
+    is_static,
+    needs_history,
+)
 
 _POINT_SLACK_NS = 60 * 1_000_000_000
 
@@ -63,23 +69,95 @@ class OfflinePlanner:
     def stage2(
         self, question: str, graph: EventGroundingGraph, view: View, now: int
     ) -> tuple[frozenset[int], frozenset[int]]:
-        """Return (O_Q, E_Q) chosen among the objects and events of G^(1) = ``view``."""
-        analysis = self.engine.analysis(graph, question, now)
+        """Return (O_Q, E_Q) chosen among the objects and events of G^(1) = ``view``.
+
+        O_Q is given only when the answer needs the objects' histories (where an object is,
+        what happened to it, its state): then F^H brings in its events at every location (§V-B).
+        Otherwise the planner merges objects and events itself (the events of E_Q that involve
+        the named objects, as O*_Q/E*_Q would) and passes only E_Q, so that G_Q holds the
+        occasions the question is about and not every event the objects ever took part in.
+        Questions about the first or last occasion keep only the few earliest or latest.
+        """
+        a = self.engine.analysis(graph, question, now)
         index = self.engine.index(graph)
         kept = view.spatial
-        main = analysis.main
+        main = a.main
         objects: set[int] = set()
         for mention in main.mentions:
             objects |= {o for o in mention.candidates if o in kept}
-        events: set[int] = set()
+        if is_static(a):
+            return frozenset(), frozenset()  # answered from the spatial layer alone
+        anchors: set[int] = set()
+        if a.anchor is not None:
+            anchors = anchor_events(a, view, index)
+            if not anchors:
+                # "after X" when X never happened: nothing qualifies
+                return frozenset(), frozenset()
+        targets = (
+            best_candidates(a.target) if a.target is not None and not a.target.generic else set()
+        )
+        if main.concepts and _single(a) and not needs_history(a):
+            return frozenset(), frozenset(self._occasions(a, view, targets, now) | anchors)
+        scores: dict[int, float] | None = None
         if main.concepts:
-            events |= index.match_events(main.concepts, within=view.events).ids
+            scores = index.match_events(main.concepts, within=view.events).scores
         elif not main.mentions:
             # the main clause names nothing: every event of G^(1) may hold the answer
-            events |= view.events
-        if analysis.anchor is not None:
-            events |= anchor_events(analysis, view, index)
-        return frozenset(objects), frozenset(events)
+            scores = dict.fromkeys(view.events, 1.0)
+        if needs_history(a):
+            events = set(scores) if scores is not None else set()
+            return frozenset(objects), frozenset(events | anchors)
+        if scores is None:
+            scores = {
+                ev: 1.0
+                for o in (targets or objects)
+                for ev in graph.events_of(o)
+                if ev in view.events
+            }
+        elif targets:
+            scores = _involving(graph, scores, targets)
+        events = _extremes(graph, scores, a, now)
+        return frozenset(), frozenset(events | anchors)
+
+    def _occasions(self, a: Analysis, view: View, targets: set[int], now: int) -> set[int]:
+        """Return the few earliest or latest events matching the main clause, found lazily."""
+        graph = view.graph
+        index = self.engine.index(graph)
+        docs = index.match_docs(a.main.concepts)
+        if not docs:
+            return set()
+        floor = max(docs.values()) - _TIER
+        window = time_window(a, index.longest_event)
+        lo = window.start if window is not None else None
+        hi = now if window is None or window.end is None else min(window.end, now)
+        if lo is not None:
+            lo -= index.longest_event  # an event may start before the window it ends in
+        found: set[int] = set()
+        for ev in index.events_in_order(
+            (d for d, score in docs.items() if score >= floor),
+            latest_first=a.order != "first",
+            start=lo,
+            end=hi,
+        ):
+            if ev not in view.events:
+                continue
+            if targets and not any(e.node in targets for e in graph.edges_of_event(ev)):
+                continue
+            found.add(ev)
+            if len(found) >= _KEEP_EXTREMES:
+                break
+        return found
+
+
+def _single(a: Analysis) -> bool:
+    """Return whether the question is about one occasion: the first, the last, or any one."""
+    return (
+        a.rank is None
+        and a.anchor is None
+        and not a.negated
+        and (a.order is not None or a.focus in (Focus.SINCE, Focus.YESNO))
+        and a.focus not in (Focus.COUNT, Focus.DURATION)
+    )
 
 
 def time_window(analysis: Analysis, longest_event_ns: int) -> TimeWindow | None:
@@ -92,3 +170,34 @@ def time_window(analysis: Analysis, longest_event_ns: int) -> TimeWindow | None:
     if start is None and end is None:
         return None
     return TimeWindow(start, end)
+
+
+_KEEP_EXTREMES = 3
+_TIER = 0.3
+
+
+def _involving(
+    graph: EventGroundingGraph, scores: dict[int, float], objects: set[int]
+) -> dict[int, float]:
+    """Return the scored events that have an event edge to one of ``objects`` (the merge)."""
+    linked = sum(len(graph.edges_of_node(o)) for o in objects)
+    if linked < len(scores):
+        return {ev: scores[ev] for o in objects for ev in graph.events_of(o) if ev in scores}
+    return {
+        ev: s
+        for ev, s in scores.items()
+        if any(e.node in objects for e in graph.edges_of_event(ev))
+    }
+
+
+def _extremes(
+    graph: EventGroundingGraph, scores: dict[int, float], a: Analysis, now: int
+) -> set[int]:
+    """Return the events a question about one occasion needs: the earliest or latest few."""
+    if not _single(a) or len(scores) <= _KEEP_EXTREMES:
+        return set(scores)
+    floor = max(scores.values()) - _TIER
+    past = [ev for ev, s in scores.items() if s >= floor and graph.events[ev].start <= now]
+    past.sort(key=lambda ev: (graph.events[ev].start, ev))
+    chosen = past[:_KEEP_EXTREMES] if a.order == "first" else past[-_KEEP_EXTREMES:]
+    return set(chosen)

@@ -41,6 +41,33 @@ def room_is_predicate(a: Analysis) -> bool:
     return a.focus in (Focus.OBJECT, Focus.COUNT) and a.count_of == "objects"
 
 
+def needs_history(a: Analysis) -> bool:
+    """Return whether the answer needs the named objects' whole histories (F^H, §V-B).
+
+    Where an object is (it may have moved since the events asked about), what happened to it,
+    and its state do; "when did I use the mug" needs only the occasions that match.
+    """
+    return a.focus in (Focus.LOCATION, Focus.HISTORY, Focus.STATE) or room_is_predicate(a)
+
+
+def is_static(a: Analysis) -> bool:
+    """Return whether the question asks only about objects as they are, no event involved.
+
+    "How many mugs are there?", "describe the red mug", "which objects are in the office?":
+    the spatial layer answers them; no event narrows them.
+    """
+    main = a.main
+    if main.concepts or main.light or a.anchor is not None or a.time.bounded:
+        return False
+    if a.order is not None or a.rank is not None or a.negated:
+        return False
+    if a.focus is Focus.APPEARANCE:
+        return a.target is not None and not a.target.generic
+    if a.focus in (Focus.COUNT, Focus.OBJECT) and a.count_of == "objects":
+        return not main.rooms or room_is_predicate(a)
+    return False
+
+
 def constraint_rooms(a: Analysis) -> set[int]:
     """Return L_Q: the rooms that restrict events (best-weighted names only)."""
     if room_is_predicate(a) or not a.main.rooms:
