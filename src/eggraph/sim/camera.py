@@ -25,8 +25,9 @@ Vec3 = tuple[float, float, float]
 Quat = tuple[float, float, float, float]
 Matrix = npt.NDArray[np.float64]
 
-#: Columns are the optical axes (x right, y down, z forward) written in the body frame (REP-103).
-BODY_TO_OPTICAL: Matrix = np.array([[0.0, 0.0, 1.0], [-1.0, 0.0, 0.0], [0.0, -1.0, 0.0]])
+#: The optical frame (x right, y down, z forward) in the body frame (REP-103: x forward, y left,
+#: z up): the quaternion of the rotation whose columns are (0, -1, 0), (0, 0, -1), (1, 0, 0).
+BODY_TO_OPTICAL: Quat = (-0.5, 0.5, -0.5, 0.5)
 
 
 @dataclass(frozen=True)
@@ -36,8 +37,9 @@ class CameraSpec:
     The defaults are those of the paper's Orbbec Astra 2 on a Stretch 2 (§VI-A): 800×600,
     fx ≈ fy ≈ 693 px, principal point near the image centre, about 1.25 m above the floor.
     Depth is z-depth in metres; pixels nearer than ``min_range_m`` or farther than ``max_range_m``
-    have no return (0), as do a ``dropout`` fraction at random and more on dark, shiny or
-    transparent materials; returned depth carries noise of σ = ``noise_per_m2`` · z².
+    have no return (0), as do a ``dropout`` fraction at random, more on dark, shiny or
+    transparent materials, and an ``edge_dropout`` share of the pixels on depth edges; returned
+    depth carries noise of σ = ``noise_per_m2`` · z².
     """
 
     width: int = 800
@@ -51,6 +53,7 @@ class CameraSpec:
     min_range_m: float = 0.35
     max_range_m: float = 6.0
     dropout: float = 0.01
+    edge_dropout: float = 0.5
     noise_per_m2: float = 0.0008
 
     def __post_init__(self) -> None:
@@ -84,57 +87,16 @@ class CameraSpec:
         }
 
 
-def rot_z(angle: float) -> Matrix:
-    """Return the rotation by ``angle`` (rad) about z (yaw, counter-clockwise seen from above)."""
-    c, s = math.cos(angle), math.sin(angle)
-    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
-
-
-def rot_y(angle: float) -> Matrix:
-    """Return the rotation by ``angle`` (rad) about y; positive tilts the x axis downwards."""
-    c, s = math.cos(angle), math.sin(angle)
-    return np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
-
-
-def quaternion_from_matrix(rotation: Matrix) -> Quat:
-    """Return the unit quaternion (x, y, z, w), w ≥ 0, of a rotation matrix."""
-    m = rotation
-    trace = m[0, 0] + m[1, 1] + m[2, 2]
-    if trace > 0:
-        s = 2.0 * math.sqrt(trace + 1.0)
-        w, x, y, z = (
-            0.25 * s,
-            (m[2, 1] - m[1, 2]) / s,
-            (m[0, 2] - m[2, 0]) / s,
-            (m[1, 0] - m[0, 1]) / s,
-        )
-    elif m[0, 0] > m[1, 1] and m[0, 0] > m[2, 2]:
-        s = 2.0 * math.sqrt(1.0 + m[0, 0] - m[1, 1] - m[2, 2])
-        w, x, y, z = (
-            (m[2, 1] - m[1, 2]) / s,
-            0.25 * s,
-            (m[0, 1] + m[1, 0]) / s,
-            (m[0, 2] + m[2, 0]) / s,
-        )
-    elif m[1, 1] > m[2, 2]:
-        s = 2.0 * math.sqrt(1.0 + m[1, 1] - m[0, 0] - m[2, 2])
-        w, x, y, z = (
-            (m[0, 2] - m[2, 0]) / s,
-            (m[0, 1] + m[1, 0]) / s,
-            0.25 * s,
-            (m[1, 2] + m[2, 1]) / s,
-        )
-    else:
-        s = 2.0 * math.sqrt(1.0 + m[2, 2] - m[0, 0] - m[1, 1])
-        w, x, y, z = (
-            (m[1, 0] - m[0, 1]) / s,
-            (m[0, 2] + m[2, 0]) / s,
-            (m[1, 2] + m[2, 1]) / s,
-            0.25 * s,
-        )
-    sign = -1.0 if w < 0 else 1.0
-    norm = math.sqrt(w * w + x * x + y * y + z * z) * sign
-    return (x / norm, y / norm, z / norm, w / norm)
+def multiply(a: Quat, b: Quat) -> Quat:
+    """Return the Hamilton product a ⊗ b of quaternions (x, y, z, w): rotate by b, then by a."""
+    ax, ay, az, aw = a
+    bx, by, bz, bw = b
+    return (
+        aw * bx + ax * bw + ay * bz - az * by,
+        aw * by - ax * bz + ay * bw + az * bx,
+        aw * bz + ax * by - ay * bx + az * bw,
+        aw * bw - ax * bx - ay * by - az * bz,
+    )
 
 
 def matrix_from_quaternion(quaternion: Quat) -> Matrix:
@@ -153,7 +115,7 @@ def matrix_from_quaternion(quaternion: Quat) -> Matrix:
     )
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class RobotPose:
     """Where the robot stands and looks: base on the floor at (x, y) with ``yaw``, camera pitched.
 
@@ -167,12 +129,11 @@ class RobotPose:
 
     def base_odom(self) -> list[list[float]]:
         """Return ``[[x, y, z], [qx, qy, qz, qw]]`` of the base in the map frame."""
-        quaternion = quaternion_from_matrix(rot_z(self.yaw))
-        return [_rounded((self.x, self.y, 0.0)), _rounded(quaternion)]
-
-    def camera_rotation(self) -> Matrix:
-        """Return R mapping optical-frame vectors to map-frame vectors."""
-        return rot_z(self.yaw) @ rot_y(self.pitch) @ BODY_TO_OPTICAL
+        half = self.yaw / 2
+        return [
+            _rounded((self.x, self.y, 0.0)),
+            _rounded(_canonical((0.0, 0.0, math.sin(half), math.cos(half)))),
+        ]
 
     def camera_position(self, camera: CameraSpec) -> Vec3:
         """Return the optical centre in the map frame (on the mast above the base)."""
@@ -182,17 +143,30 @@ class RobotPose:
             camera.mount_height_m,
         )
 
+    def camera_quaternion(self) -> Quat:
+        """Return the optical frame's orientation in the map frame: yaw, then pitch, then optical."""
+        yaw, pitch = self.yaw / 2, self.pitch / 2
+        turned = multiply(
+            (0.0, 0.0, math.sin(yaw), math.cos(yaw)), (0.0, math.sin(pitch), 0.0, math.cos(pitch))
+        )
+        return _canonical(multiply(turned, BODY_TO_OPTICAL))
+
     def camera_odom(self, camera: CameraSpec) -> list[list[float]]:
         """Return ``[[x, y, z], [qx, qy, qz, qw]]`` of the optical frame in the map frame.
 
-        The written (rounded) quaternion is the one the renderer uses, so a reader that
-        back-projects with it reproduces the rendered geometry exactly.
+        The written (rounded) pose is the one the renderer uses, so a reader that back-projects
+        with it reproduces the rendered geometry exactly.
         """
         return [_rounded(self.camera_position(camera)), _rounded(self.camera_quaternion())]
 
-    def camera_quaternion(self) -> Quat:
-        """Return the optical frame's orientation (x, y, z, w) in the map frame."""
-        return quaternion_from_matrix(self.camera_rotation())
+
+def _canonical(q: Quat) -> Quat:
+    """Return the unit quaternion with w ≥ 0 (q and -q are the same rotation)."""
+    x, y, z, w = q
+    n = math.sqrt(x * x + y * y + z * z + w * w)
+    if w < 0:
+        n = -n
+    return (x / n, y / n, z / n, w / n)
 
 
 def _rounded(values: tuple[float, ...], digits: int = 6) -> list[float]:

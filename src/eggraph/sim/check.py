@@ -3,8 +3,9 @@
 For each object of interest, at its first and last masked frame, the polygon is filled
 (``cv2.fillPoly``), the pixels with a depth return are lifted to the optical frame with the
 intrinsics of ``camera.yaml`` and moved to the map frame with that frame's ``camera_odom``, and
-their centroid is compared with the truth log's centroid of the same visible surface (the exact
-hit points the renderer drew inside that polygon). That checks the renderer and the writer —
+their centroid is compared with the truth log's centroid of the same surface points (the exact
+hit points the renderer drew at the pixels inside that polygon that got a depth return), so the
+only expected difference is the sensor noise. That checks the renderer and the writer —
 intrinsics, pose convention, depth units, frame ids, polygons — not any builder. The distance to
 the object's true centre is reported too: it is larger by nature (a camera sees the near side of
 a mug, a few centimetres in front of its axis).

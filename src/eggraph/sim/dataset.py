@@ -46,11 +46,12 @@ Positions there are the true ones (the centre of each object's main body; the pe
 
 from __future__ import annotations
 
+import multiprocessing
 import shutil
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, TypeVar
 
 import numpy as np
 from rich.progress import Progress
@@ -69,12 +70,14 @@ from eggraph.sim.files import (
     write_yaml,
 )
 from eggraph.sim.masks import mask_to_polygon, polygon_to_mask
+from eggraph.sim.questions import QuestionSet
 from eggraph.sim.render import PERSON_INSTANCE, Frame, Renderer
 from eggraph.sim.robot import RobotPlanner, focus_of, frame_poses
 from eggraph.sim.script import ScriptOptions, run_script
 from eggraph.sim.truth import Activity, TruthLog
 from eggraph.sim.world import Part, World, build_world
 
+T = TypeVar("T")
 Vec3 = tuple[float, float, float]
 Pose2 = tuple[float, float, float]
 
@@ -162,27 +165,28 @@ def simulate(
     )
     writer = _Writer(out_dir, world, log, camera, seed, frames_per_event)
     observed = [a for a in log.activities if a.observed]
-    with Progress(disable=not progress, transient=True) as bar:
-        task = bar.add_task(
-            "rendering events" if render else "writing observations", total=len(observed)
-        )
-        if render:
+    background: Callable[[], int] | None = None
+    if render:
+        with Progress(disable=not progress, transient=True) as bar:
+            task = bar.add_task("rendering events", total=len(observed))
             for activity in observed:
                 writer.render_event(activity)
                 bar.advance(task)
-            writer.finish_batches()
-        else:
-            lines = []
-            for activity in observed:
-                lines.append(json_text(writer.observation_record(activity)))
-                bar.advance(task)
-            writer.add(
-                write_text(out_dir / "observations.jsonl", "".join(f"{line}\n" for line in lines))
-            )
-    made = question_maker.generate(log, seed, questions)
-    writer.add(write_text(out_dir / "questions.csv", question_maker.csv_text(made)))
-    writer.add(write_text(out_dir / "questions.jsonl", question_maker.jsonl_text(made)))
-    writer.write_metadata()
+        writer.finish_batches()
+    else:
+
+        def background() -> int:
+            return writer.write_observations(observed)
+
+    def foreground() -> QuestionSet:
+        made = question_maker.generate(log, seed, questions)
+        writer.add(write_text(out_dir / "questions.csv", question_maker.csv_text(made)))
+        writer.add(write_text(out_dir / "questions.jsonl", question_maker.jsonl_text(made)))
+        writer.write_metadata()
+        return made
+
+    written, made = _alongside(background, foreground)
+    writer.add(written)
     return SimSummary(
         out_dir=out_dir,
         seed=seed,
@@ -199,6 +203,39 @@ def simulate(
         bytes_written=writer.bytes_written,
         rendered=render,
     )
+
+
+def _alongside(background: Callable[[], int] | None, foreground: Callable[[], T]) -> tuple[int, T]:
+    """Run ``background`` (a writer returning its byte count) in a forked process while
+    ``foreground`` runs here, where POSIX fork exists; otherwise one after the other.
+
+    Long ``--no-render`` histories spend as long writing observation records as writing the
+    truth log and the questions, so a 2-core machine does both at once. Output bytes do not
+    depend on which way it ran.
+    """
+    if background is None:
+        return 0, foreground()
+    if "fork" not in multiprocessing.get_all_start_methods():
+        return background(), foreground()
+    context = multiprocessing.get_context("fork")
+    results = context.SimpleQueue()
+
+    def child() -> None:
+        try:
+            results.put((background(), None))
+        except BaseException as err:  # reported to the parent, which raises it
+            results.put((0, err.args[0] if err.args else repr(err)))
+
+    process = context.Process(target=child, daemon=True)
+    process.start()
+    try:
+        value = foreground()
+    finally:
+        written, problem = results.get()
+        process.join()
+    if problem is not None:
+        raise EggError(f"writing in the background failed: {problem}")
+    return int(written), value
 
 
 def _prepare(out_dir: Path) -> None:
@@ -252,6 +289,7 @@ class _Writer:
         person_dice = Dice(seed, "person")
         self.shirt = person_dice.pick(("blue", "green", "red", "orange", "teal", "purple"))
         self.trousers = person_dice.pick(("navy", "black", "grey", "brown"))
+        self.robot_dice = Dice(seed, "robot")
         self.batches: dict[str, _Batch] = {}
         self.bytes_written = 0
         self.frames = 0
@@ -266,13 +304,18 @@ class _Writer:
 
     # --- shared by both modes ---------------------------------------------------------------
 
+    def frame_times(self, activity: Activity) -> list[int]:
+        """Return the time stamps (ns) of the event's frames, first at its start, last at its end."""
+        count = self.frames_per_event
+        span = activity.end - activity.start
+        return [activity.start + span * k // (count - 1) for k in range(count)]
+
     def frame_states(self, activity: Activity) -> list[_FrameState]:
         """Return the person and the involved objects at each frame of the event."""
         count = self.frames_per_event
-        span = activity.end - activity.start
-        times = [activity.start + span * k // (count - 1) for k in range(count)]
+        times = self.frame_times(activity)
         objects = self.world.objects
-        carried_in = [i for i in activity.involved if i.before.held]
+        carried_in = [i for i in activity.involved if i.carried_in]
         carried_out = [i for i in activity.involved if i.after.room is None]
         movers = [i for i in activity.involved if objects[i.name].portable and i.moved][:2]
         states: list[_FrameState] = []
@@ -310,8 +353,8 @@ class _Writer:
                 )
         return states
 
-    def robot_frames(self, activity: Activity, base: RobotPose) -> list[RobotPose]:
-        return frame_poses(base, self.frames_per_event, Dice(self.seed, "robot", activity.id))
+    def robot_frames(self, base: RobotPose) -> list[RobotPose]:
+        return frame_poses(base, self.frames_per_event, self.robot_dice)
 
     def focus(self, activity: Activity) -> Vec3:
         points = [p for i in activity.involved for p in (i.first_position, i.last_position)]
@@ -326,8 +369,8 @@ class _Writer:
         candidates = self.planner.candidates(
             activity.room, self.focus(activity), (activity.person_start, activity.person_end)
         )
-        poses = self.robot_frames(activity, self.planner.choose(candidates))
-        states = self.frame_states(activity)
+        poses = self.robot_frames(self.planner.choose(candidates))
+        times = self.frame_times(activity)
         objects = self.world.objects
         return {
             "activity": activity.id,
@@ -339,11 +382,11 @@ class _Writer:
             "event_description": activity.caption,
             "poses": [
                 {
-                    "timestamp": s.time,
+                    "timestamp": t,
                     "base_odom": p.base_odom(),
                     "camera_odom": p.camera_odom(self.camera),
                 }
-                for s, p in zip(states, poses, strict=True)
+                for t, p in zip(times, poses, strict=True)
             ],
             "objects": {
                 i.name: {
@@ -436,7 +479,7 @@ class _Writer:
             activity.room, self.focus(activity), (activity.person_start, activity.person_end)
         )
         base = self.planner.choose(candidates, visibility, perfect=2.0 * len(targets))
-        poses = self.robot_frames(activity, base)
+        poses = self.robot_frames(base)
         batch_name = activity.observation["batch"]
         event = activity.observation["event"]
         batch = self.batches.setdefault(batch_name, _Batch())
@@ -511,9 +554,8 @@ class _Writer:
                 mask = frames[k].instance == instance
                 polygon = mask_to_polygon(mask)
                 outlines[key] = polygon
-                centroid = frames[k].surface_centroid(
-                    mask & polygon_to_mask(polygon, height, width)
-                )
+                returned = mask & polygon_to_mask(polygon, height, width) & (frames[k].depth > 0)
+                centroid = frames[k].surface_centroid(returned)
                 truth[key] = [round(v, 5) for v in centroid] if centroid is not None else None
             interest[involvement.name] = {
                 "object_class": self.world.objects[involvement.name].object_class,
@@ -530,6 +572,11 @@ class _Writer:
                 "last_surface": truth["last"],
             }
         return interest, surfaces, unseen
+
+    def write_observations(self, observed: list[Activity]) -> int:
+        """Write ``observations.jsonl`` for the observed activities; return the byte count."""
+        text = "".join(f"{json_text(self.observation_record(a))}\n" for a in observed)
+        return write_text(self.out_dir / "observations.jsonl", text)
 
     def finish_batches(self) -> None:
         """Write each batch's image-odometry JSON (frame ids in numeric order)."""

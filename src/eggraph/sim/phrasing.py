@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from functools import cache
 from string import Formatter
 
 from eggraph.sim.dice import Dice
@@ -62,7 +63,7 @@ KINDS: dict[str, KindWords] = {
         },
     ),
     "drink_coffee": KindWords(
-        gerunds=("drinking coffee", "having a coffee", "on a coffee break"),
+        gerunds=("drinking coffee", "having a coffee", "having a coffee break"),
         purposes=("to drink coffee", "for drinking coffee"),
         past="drank from {vessel} at {furniture}",
         captions=(
@@ -157,7 +158,7 @@ KINDS: dict[str, KindWords] = {
         },
     ),
     "phone_call": KindWords(
-        gerunds=("on the phone", "taking a phone call", "talking on the phone"),
+        gerunds=("talking on the phone", "taking a phone call", "making a phone call"),
         purposes=("to make a call", "for a phone call", "to talk to someone"),
         past="took a phone call on {phone}",
         captions=(
@@ -266,7 +267,7 @@ KINDS: dict[str, KindWords] = {
         },
     ),
     "eat_lunch": KindWords(
-        gerunds=("eating lunch", "having lunch", "on a lunch break"),
+        gerunds=("eating lunch", "having lunch", "having a lunch break"),
         purposes=("to eat lunch", "for lunch"),
         past="ate lunch from {box} at {table}",
         captions=(
@@ -292,7 +293,7 @@ def reference(obj: WorldObject, dice: Dice, definite: bool = True) -> str:
     else:
         form = dice.index(5)
         colour = obj.colour
-        material = obj.material if obj.material not in {"", obj.colour} else ""
+        material = "" if redundant_material(obj.colour, obj.material, noun) else obj.material
         if form == 0 or not material:
             words = [colour, noun]
         elif form == 1:
@@ -312,6 +313,13 @@ def reference(obj: WorldObject, dice: Dice, definite: bool = True) -> str:
     if definite:
         return f"the {text}"
     return f"{'an' if text[0] in 'aeiou' else 'a'} {text}"
+
+
+def redundant_material(colour: str, material: str, noun: str) -> bool:
+    """Return whether naming ``material`` would repeat a word ("paper paper cup", "wooden wood")."""
+    return (
+        material in {"", colour, "wood" if colour == "wooden" else ""} or material in noun.split()
+    )
 
 
 def canonical(obj: WorldObject) -> str:
@@ -345,8 +353,9 @@ def caption(kind: str, slots: dict[str, str], room: str, dice: Dice, plural: boo
     return capitalised(text)
 
 
-def _fields(template: str) -> set[str]:
-    return {name for _, name, _, _ in Formatter().parse(template) if name}
+@cache
+def _fields(template: str) -> frozenset[str]:
+    return frozenset(name for _, name, _, _ in Formatter().parse(template) if name)
 
 
 def role_description(kind: str, role: str, dice: Dice) -> str:

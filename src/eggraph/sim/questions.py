@@ -76,6 +76,7 @@ INFINITIVES: dict[str, tuple[str, ...]] = {
     "throw_away": ("throw something away",),
 }
 
+_NUMBER_WORDS = ("zero", "one", "two", "three", "four", "five", "six")
 _PLURALS = {
     "mug": "mugs",
     "paper_cup": "paper cups",
@@ -198,7 +199,7 @@ def _unique_references(obj: TruthObject, log: TruthLog) -> list[str]:
         "dotted": f" with {obj.accent} dots",
         "checked": f" with a {obj.accent} check pattern",
     }.get(obj.pattern, "")
-    material = "" if obj.material in {"", obj.colour, "wood"} else obj.material
+    material = "" if phrasing.redundant_material(obj.colour, obj.material, noun) else obj.material
     options: list[tuple[str, Callable[[TruthObject], bool]]] = [
         (f"the {noun}", lambda o: True),
         (f"the {obj.colour} {noun}", lambda o: o.colour == obj.colour),
@@ -242,7 +243,7 @@ def _day_phrase(index: _Index, day: int, dice: Dice) -> str:
     if back < 7 and dice.chance(0.6):
         return f"on {moment.strftime('%A')}"
     if back < 7 and dice.chance(0.5):
-        return f"{back} days ago"
+        return f"{_NUMBER_WORDS[back]} days ago"
     return f"on {moment.isoformat()}"
 
 
@@ -382,7 +383,7 @@ def _position_now(index: _Index, dice: Dice) -> Question | None:
         return None
     history = index.by_object[name]
     seen = _last(history, observed=True)
-    belief = _involvement(seen, name).after.position if seen else None
+    belief = _involvement(seen, name).resting_position if seen else None
     truth_act = _last(history, observed=False)
     ref = index.ref(name, dice)
     text = dice.pick(

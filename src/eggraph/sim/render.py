@@ -42,7 +42,6 @@ _EPS = np.float32(1e-3)
 _INF = np.float32(np.inf)
 _LIGHT = np.array([0.35, 0.25, 0.9]) / np.linalg.norm([0.35, 0.25, 0.9])
 _EDGE_JUMP_M = 0.06
-_EDGE_DROPOUT = 0.5
 
 
 @dataclass
@@ -143,7 +142,7 @@ class Renderer:
         finite = np.where(np.isfinite(t), t, np.float32(1e3))
         jump[:, 1:] |= np.abs(finite[:, 1:] - finite[:, :-1]) > _EDGE_JUMP_M
         jump[1:, :] |= np.abs(finite[1:, :] - finite[:-1, :]) > _EDGE_JUMP_M
-        drop |= jump & (rng.random(t.shape, dtype=np.float32) < _EDGE_DROPOUT)
+        drop |= jump & (rng.random(t.shape, dtype=np.float32) < np.float32(cam.edge_dropout))
         depth = np.where(in_range & ~drop, noisy, np.float32(0.0)).astype(np.float32)
         return depth, in_range
 

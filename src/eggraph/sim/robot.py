@@ -8,7 +8,8 @@ an event it holds still except for small turns of the base (a few tenths of a de
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterable, Iterator, Sequence
+from itertools import islice
 
 from eggraph.sim.body import Pose2
 from eggraph.sim.camera import CameraSpec, RobotPose
@@ -18,7 +19,9 @@ from eggraph.sim.world import Box, Rect, World
 Vec3 = tuple[float, float, float]
 
 ROBOT_RADIUS_M = 0.3
-_OFFSETS_DEG = (55, -55, 80, -80, 35, -35, 110, -110, 0, 145, -145, 180)
+_OFFSETS_RAD = tuple(
+    math.radians(d) for d in (55, -55, 80, -80, 35, -35, 110, -110, 0, 145, -145, 180)
+)
 _RADII_M = (2.1, 2.6, 1.7, 3.0, 1.4)
 
 
@@ -51,31 +54,36 @@ class RobotPlanner:
             self._obstacles[room] = rects
         return self._obstacles[room]
 
-    def candidates(self, room_name: str, focus: Vec3, person: Sequence[Pose2]) -> list[RobotPose]:
-        """Return the free poses around ``focus``, best-guess first (deterministic order)."""
+    def candidates(
+        self, room_name: str, focus: Vec3, person: Sequence[Pose2]
+    ) -> Iterator[RobotPose]:
+        """Yield the free poses around ``focus``, best guess first (deterministic order).
+
+        If no ring position is free, yield the room centre.
+        """
         room = self.world.rooms[room_name]
-        fx, fy, _fz = focus
+        fx, fy, _ = focus
         px, py, pyaw = person[0]
-        back = (
-            math.atan2(py - fy, px - fx) if math.hypot(py - fy, px - fx) > 0.05 else pyaw + math.pi
-        )
-        poses: list[RobotPose] = []
+        away = math.hypot(py - fy, px - fx) > 0.05
+        back = math.atan2(py - fy, px - fx) if away else pyaw + math.pi
         obstacles = self.obstacles(room_name)
+        margin = ROBOT_RADIUS_M + 0.1
+        found = False
         for radius in _RADII_M:
-            for offset in _OFFSETS_DEG:
-                angle = back + math.radians(offset)
+            for offset in _OFFSETS_RAD:
+                angle = back + offset
                 x, y = fx + radius * math.cos(angle), fy + radius * math.sin(angle)
-                if not room.contains(x, y, ROBOT_RADIUS_M + 0.1):
+                if not room.contains(x, y, margin):
                     continue
                 if any(a <= x <= c and b <= y <= d for a, b, c, d in obstacles):
                     continue
-                if any(math.hypot(x - q[0], y - q[1]) < 0.6 for q in person):
+                if any((x - q[0]) ** 2 + (y - q[1]) ** 2 < 0.36 for q in person):
                     continue
-                poses.append(self.looking_at(x, y, focus))
-        if not poses:
+                found = True
+                yield self.looking_at(x, y, focus)
+        if not found:
             cx, cy, _ = room.centre
-            poses.append(self.looking_at(cx, cy, focus))
-        return poses
+            yield self.looking_at(cx, cy, focus)
 
     def looking_at(self, x: float, y: float, focus: Vec3) -> RobotPose:
         """Return the pose at (x, y) whose camera looks at ``focus``."""
@@ -91,7 +99,7 @@ class RobotPlanner:
 
     def choose(
         self,
-        candidates: list[RobotPose],
+        candidates: Iterable[RobotPose],
         score: Callable[[RobotPose], float] | None = None,
         perfect: float = math.inf,
         limit: int = 12,
@@ -100,15 +108,17 @@ class RobotPlanner:
 
         Scoring stops at the first candidate that reaches ``perfect``.
         """
+        poses = iter(candidates)
+        first = next(poses)
         if score is None:
-            return candidates[0]
-        best, best_score = candidates[0], -math.inf
-        for pose in candidates[:limit]:
+            return first
+        best, best_score = first, score(first)
+        for pose in islice(poses, limit - 1):
+            if best_score >= perfect:
+                break
             value = score(pose)
             if value > best_score:
                 best, best_score = pose, value
-            if value >= perfect:
-                break
         return best
 
 

@@ -10,8 +10,10 @@ activities only, more often in the coffee room and the office. The result is the
 
 from __future__ import annotations
 
+from collections import Counter
 from dataclasses import dataclass, field
 from datetime import date, datetime, time, timedelta
+from typing import Any
 
 from rich.progress import Progress
 
@@ -20,7 +22,7 @@ from eggraph.errors import EggError
 from eggraph.sim import phrasing
 from eggraph.sim.body import exit_pose, held_position, stand_at
 from eggraph.sim.dice import Dice
-from eggraph.sim.truth import Activity, Involvement, Placement, TruthLog, TruthObject
+from eggraph.sim.truth import Activity, Change, Involvement, Placement, TruthLog, TruthObject
 from eggraph.sim.world import Support, World, WorldObject, slot_position
 
 AWAY = "<away>"
@@ -111,10 +113,45 @@ class _Scene:
     history: dict[str, list[Placement]] = field(default_factory=dict)
     last_watered: dict[str, int] = field(default_factory=dict)
     day_flags: set[str] = field(default_factory=set)
+    counts: Counter[tuple[str, str, bool]] = field(default_factory=Counter)
+    _cache: dict[tuple[str, ...], Any] = field(default_factory=dict)
 
     def record(self, name: str, placement: Placement) -> None:
+        """Make ``placement`` the object's present one, keep it in the history and the counts."""
+        object_class = self.world.objects[name].object_class
+        old = self.now.get(name)
+        if old is not None:
+            self.counts[(object_class, old.state, old.room is not None)] -= 1
+        self.counts[(object_class, placement.state, placement.room is not None)] += 1
         self.now[name] = placement
         self.history[name].append(placement)
+
+    def count(
+        self, classes: tuple[str, ...], states: tuple[str, ...], present: bool | None = None
+    ) -> int:
+        """Return how many objects of ``classes`` are in one of ``states`` (present/away if given)."""
+        where = (True, False) if present is None else (present,)
+        return sum(self.counts[(c, s, p)] for c in classes for s in states for p in where)
+
+    def supports_of(self, *kinds: str) -> list[Support]:
+        """Return the supports of the given kinds in creation order (cached)."""
+        key = ("supports", *kinds)
+        if key not in self._cache:
+            self._cache[key] = [s for s in self.world.supports.values() if s.kind in kinds]
+        found: list[Support] = self._cache[key]
+        return found
+
+    def portable_of(self, classes: tuple[str, ...]) -> list[str]:
+        """Return the portable objects of ``classes`` the person would ever use (appeal > 0)."""
+        key = ("portable", *classes)
+        if key not in self._cache:
+            self._cache[key] = [
+                n
+                for n, o in self.world.objects.items()
+                if o.portable and o.object_class in classes and o.appeal > 0
+            ]
+        found: list[str] = self._cache[key]
+        return found
 
     def free(self, name: str) -> None:
         slot = self.slot_of.pop(name, None)
@@ -280,27 +317,13 @@ def _weights(scene: _Scene, hour: float, weekday: int, time_ns: int) -> dict[str
     def peak(*windows: tuple[float, float, float]) -> float:
         return max([0.4, *(w for a, b, w in windows if a <= hour < b)])
 
-    now = scene.now
-    full = any(p.state in _FULL for p in now.values())
-    used_mug = any(
-        now[n].state == "used" and scene.world.objects[n].object_class == "mug" for n in now
-    )
-    used_cup = any(
-        now[n].state == "used" and scene.world.objects[n].object_class == "paper_cup" for n in now
-    )
-    box_out = any(
-        scene.world.objects[n].object_class == "lunch_box"
-        and now[n].room is not None
-        and now[n].state == "empty"
-        for n in now
-    )
+    full = scene.count(("mug", "paper_cup"), _FULL) > 0
+    used_mug = scene.count(("mug",), ("used",)) > 0
+    used_cup = scene.count(("paper_cup",), ("used",), present=True) > 0
+    box_out = scene.count(("lunch_box",), ("empty",), present=True) > 0
+    plants = _fixtures(scene, "plant")
     days_dry = min(
-        [
-            (time_ns - scene.last_watered.get(n, 0)) / (86400 * NS_PER_S)
-            for n in now
-            if scene.world.objects[n].object_class == "plant"
-        ]
-        or [0.0]
+        [(time_ns - scene.last_watered.get(n, 0)) / (86400 * NS_PER_S) for n in plants] or [0.0]
     )
     return {
         "make_coffee": 0.0 if full else peak((8.0, 9.6, 6.0), (12.4, 13.6, 3.0), (14.4, 15.6, 3.0)),
@@ -348,31 +371,47 @@ def _pick(scene: _Scene, dice: Dice, names: list[str]) -> str | None:
 def _portable(
     scene: _Scene, classes: tuple[str, ...], states: tuple[str, ...] | None = None
 ) -> list[str]:
+    now = scene.now
     return [
         n
-        for n, o in scene.world.objects.items()
-        if o.portable
-        and o.object_class in classes
-        and o.appeal > 0
-        and scene.now[n].state != "discarded"
-        and (states is None or scene.now[n].state in states)
+        for n in scene.portable_of(classes)
+        if now[n].state != "discarded" and (states is None or now[n].state in states)
     ]
 
 
+def _fixtures(scene: _Scene, object_class: str) -> list[str]:
+    key = ("fixtures", object_class)
+    if key not in scene._cache:
+        scene._cache[key] = [o.name for o in scene.world.of_class(object_class) if not o.portable]
+    names: list[str] = scene._cache[key]
+    return names
+
+
 def _fixture(scene: _Scene, object_class: str) -> WorldObject | None:
-    found = scene.world.of_class(object_class)
-    return next((f for f in found if not f.portable), None)
+    key = ("fixture", object_class)
+    if key not in scene._cache:
+        found = scene.world.of_class(object_class)
+        scene._cache[key] = next((f for f in found if not f.portable), None)
+    fixture: WorldObject | None = scene._cache[key]
+    return fixture
 
 
 def _support_under(scene: _Scene, fixture: WorldObject) -> Support | None:
     """Return the support (counter) a fixture stands on, by footprint."""
-    assert fixture.position is not None and fixture.room is not None
-    x, y, _ = fixture.position
-    for support in scene.world.supports_in(fixture.room):
-        x0, y0, x1, y1 = support.rect
-        if x0 <= x <= x1 and y0 <= y <= y1:
-            return support
-    return None
+    key = ("under", fixture.name)
+    if key not in scene._cache:
+        assert fixture.position is not None and fixture.room is not None
+        x, y, _ = fixture.position
+        scene._cache[key] = next(
+            (
+                s
+                for s in scene.world.supports_in(fixture.room)
+                if s.rect[0] <= x <= s.rect[2] and s.rect[1] <= y <= s.rect[3]
+            ),
+            None,
+        )
+    support: Support | None = scene._cache[key]
+    return support
 
 
 def _front_of(fixture: WorldObject, support: Support) -> tuple[float, float]:
@@ -381,7 +420,7 @@ def _front_of(fixture: WorldObject, support: Support) -> tuple[float, float]:
 
 
 def _own_desk(scene: _Scene) -> Support | None:
-    desks = [s for s in scene.world.supports.values() if s.kind == "desk"]
+    desks = scene.supports_of("desk")
     return desks[0] if desks else None
 
 
@@ -396,11 +435,15 @@ def _room_weight(scene: _Scene, support: Support) -> float:
 
 def _plan_make_coffee(scene: _Scene, dice: Dice) -> _Plan | None:
     machine = _fixture(scene, "coffee_machine")
-    vessel = _pick(scene, dice, _portable(scene, ("mug", "paper_cup"), ("clean",)))
-    if machine is None or vessel is None or machine.room is None:
+    vessels = scene.portable_of(("mug", "paper_cup"))
+    if machine is None or machine.room is None or not vessels:
         return None
+    favourite = max(vessels, key=lambda n: (scene.world.objects[n].appeal, n))
+    if scene.now[favourite].state == "used" and dice.chance(0.75):
+        return _wash_plan(scene, favourite)  # habit: wash the favourite mug before the coffee
+    vessel = _pick(scene, dice, _portable(scene, ("mug", "paper_cup"), ("clean",)))
     counter = _support_under(scene, machine)
-    if counter is None:
+    if vessel is None or counter is None:
         return None
     return _Plan(
         "make_coffee",
@@ -420,7 +463,7 @@ def _plan_drink_coffee(scene: _Scene, dice: Dice) -> _Plan | None:
         return None
     vessel = max(full, key=lambda n: (scene.now[n].time, n))
     desk = _own_desk(scene)
-    tables = [s for s in scene.world.supports.values() if s.kind == "table"]
+    tables = scene.supports_of("table")
     options = ([desk] if desk else []) + tables
     if not options:
         return None
@@ -436,18 +479,21 @@ def _plan_drink_coffee(scene: _Scene, dice: Dice) -> _Plan | None:
 
 
 def _plan_wash_mug(scene: _Scene, dice: Dice) -> _Plan | None:
-    faucet = _fixture(scene, "faucet")
     used = _portable(scene, ("mug",), ("used",))
-    if faucet is None or not used or faucet.room is None:
+    return _wash_plan(scene, dice.pick(used)) if used else None
+
+
+def _wash_plan(scene: _Scene, vessel: str) -> _Plan | None:
+    faucet = _fixture(scene, "faucet")
+    if faucet is None or faucet.room is None:
         return None
     counter = _support_under(scene, faucet)
     if counter is None:
         return None
-    vessel = dice.pick(used)
     uses = [_Use(vessel, "vessel", counter.name, "clean"), _Use(faucet.name, "faucet", None)]
-    brush = _pick(scene, dice, _portable(scene, ("dish_brush",)))
-    if brush is not None:
-        uses.append(_Use(brush, "brush", counter.name))
+    brushes = _portable(scene, ("dish_brush",))
+    if brushes:
+        uses.append(_Use(brushes[0], "brush", counter.name))
     return _Plan("wash_mug", faucet.room, counter, _front_of(faucet, counter), uses)
 
 
@@ -507,7 +553,7 @@ def _plan_make_tea(scene: _Scene, dice: Dice) -> _Plan | None:
 
 def _plan_work(scene: _Scene, dice: Dice) -> _Plan | None:
     laptop = _pick(scene, dice, _portable(scene, ("laptop",)))
-    desks = [s for s in scene.world.supports.values() if s.kind == "desk"]
+    desks = scene.supports_of("desk")
     if laptop is None or not desks:
         return None
     desk = desks[0] if dice.chance(0.85) else dice.pick(desks)
@@ -522,7 +568,7 @@ def _plan_work(scene: _Scene, dice: Dice) -> _Plan | None:
 
 def _plan_phone(scene: _Scene, dice: Dice) -> _Plan | None:
     phone = _pick(scene, dice, _portable(scene, ("phone",)))
-    options = [s for s in scene.world.supports.values() if s.kind in ("desk", "table")]
+    options = scene.supports_of("desk", "table")
     if phone is None or not options:
         return None
     support = options[dice.weighted([_room_weight(scene, s) for s in options])]
@@ -537,7 +583,7 @@ def _plan_phone(scene: _Scene, dice: Dice) -> _Plan | None:
 
 def _plan_water(scene: _Scene, dice: Dice) -> _Plan | None:
     can = _pick(scene, dice, _portable(scene, ("watering_can",)))
-    plants = [o for o in scene.world.of_class("plant") if not o.portable]
+    plants = [scene.world.objects[n] for n in _fixtures(scene, "plant")]
     if can is None or not plants:
         return None
     driest = min(scene.last_watered.get(p.name, 0) for p in plants)
@@ -573,7 +619,7 @@ def _plan_move(scene: _Scene, dice: Dice) -> _Plan | None:
 
 
 def _plan_leave(scene: _Scene, dice: Dice) -> _Plan | None:
-    tables = [s for s in scene.world.supports.values() if s.kind == "table"]
+    tables = scene.supports_of("table")
     if not tables:
         return None
     table = tables[dice.weighted([_room_weight(scene, s) for s in tables])]
@@ -623,7 +669,7 @@ def _plan_take(scene: _Scene, dice: Dice) -> _Plan | None:
 
 def _plan_read(scene: _Scene, dice: Dice) -> _Plan | None:
     book = _pick(scene, dice, _portable(scene, ("book",)))
-    options = [s for s in scene.world.supports.values() if s.kind in ("table", "desk")]
+    options = scene.supports_of("desk", "table")
     if book is None or not options:
         return None
     support = options[dice.weighted([_room_weight(scene, s) for s in options])]
@@ -638,7 +684,7 @@ def _plan_read(scene: _Scene, dice: Dice) -> _Plan | None:
 
 def _plan_lunch(scene: _Scene, dice: Dice) -> _Plan | None:
     box = _pick(scene, dice, _portable(scene, ("lunch_box",)))
-    tables = [s for s in scene.world.supports.values() if s.kind == "table"]
+    tables = scene.supports_of("table")
     if box is None or not tables:
         return None
     scene.day_flags.add("lunch")
@@ -692,10 +738,14 @@ def _execute(
     person_end = exit_pose(room) if leaving else person_start
     firsts: dict[str, tuple[float, float, float]] = {}
     befores: dict[str, Placement] = {}
+    current_room: dict[str, str | None] = {}
+    current_support: dict[str, str | None] = {}
     hand = 0
     for use in plan.uses:
         obj = world.objects[use.name]
         current = scene.now[use.name]
+        current_room[use.name] = current.room
+        current_support[use.name] = current.support
         if obj.portable and (current.room != plan.room or current.position is None):
             position = held_position(person_start, min(hand, 1), obj)
             hand += 1
@@ -758,10 +808,11 @@ def _execute(
                 name=use.name,
                 role=use.role,
                 description=phrasing.role_description(plan.kind, use.role, dice),
-                before=before,
-                after=after,
+                before=Change(current_room[use.name], current_support[use.name], before.state),
+                after=Change(after.room, after.support, after.state),
                 first_position=firsts[use.name],
                 last_position=last,
+                carried_in=before.held,
             )
         )
     caption, summary = _words(scene, plan, dice)

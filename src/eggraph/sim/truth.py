@@ -16,12 +16,14 @@ every room), ``held`` is true while the person carries it, ``activity`` is the a
 the change (null for the initial placement). An Activity ``{"id", "kind", "day", "start", "end",
 "room", "caption", "summary", "person_start", "person_end", "involved", "observed",
 "observation"}`` lists its objects as ``{"name", "role", "description", "before", "after",
-"first_position", "last_position"}`` (the positions at the event's first and last frame: a carried
-object is in the person's hand). ``observation`` is null when the robot was not there, else
+"first_position", "last_position", "carried_in"}``: ``before``/``after`` are ``{"room",
+"support", "state"}`` at the activity's start and end (room null: taken away), the positions are
+those at the event's first and last frame (a carried object is in the person's hand). ``observation`` is null when the robot was not there, else
 ``{"batch", "event", "yaml", "from_frame", "to_frame", "objects": {name: {"first_frame",
 "last_frame", "first_surface", "last_surface"}}, "unseen": [names]}``: the activity id → event
-YAML mapping, and for rendered datasets the centroid of each object's visible surface in its
-first and last masked frame, which ``egg sim --check`` compares back-projections against.
+YAML mapping, and for rendered datasets the centroid of the exact surface points behind each
+mask (its pixels with a depth return) in the first and last masked frame, which ``egg sim
+--check`` compares back-projections against.
 """
 
 from __future__ import annotations
@@ -83,21 +85,50 @@ class Placement:
 
 
 @dataclass(frozen=True, slots=True)
+class Change:
+    """An object's room, support and state at one end of an activity (room None: away)."""
+
+    room: str | None
+    support: str | None
+    state: str
+
+    def to_json(self) -> dict[str, Any]:
+        """Return the JSON mapping."""
+        return {"room": self.room, "support": self.support, "state": self.state}
+
+    @staticmethod
+    def from_json(data: dict[str, Any]) -> Change:
+        """Read a mapping written by :meth:`to_json`."""
+        return Change(data["room"], data["support"], str(data["state"]))
+
+
+@dataclass(frozen=True, slots=True)
 class Involvement:
-    """One object's part in an activity: its role and how it changed (§III: O_T, D_T)."""
+    """One object's part in an activity: its role and how it changed (§III: O_T, D_T).
+
+    ``first_position``/``last_position`` are where it is at the event's first and last frame (in
+    the person's hand if ``carried_in`` or taken away); ``before``/``after`` say where it rests
+    and in what state when the activity starts and ends.
+    """
 
     name: str
     role: str
     description: str
-    before: Placement
-    after: Placement
+    before: Change
+    after: Change
     first_position: Vec3
     last_position: Vec3
+    carried_in: bool = False
 
     @property
     def moved(self) -> bool:
         """Return whether the object's position differs between the first and the last frame."""
         return self.first_position != self.last_position
+
+    @property
+    def resting_position(self) -> Vec3 | None:
+        """Return where the object rests after the activity (None if it was taken away)."""
+        return None if self.after.room is None else self.last_position
 
     def to_json(self) -> dict[str, Any]:
         """Return the JSON mapping."""
@@ -109,6 +140,7 @@ class Involvement:
             "after": self.after.to_json(),
             "first_position": list(self.first_position),
             "last_position": list(self.last_position),
+            "carried_in": self.carried_in,
         }
 
     @staticmethod
@@ -118,10 +150,11 @@ class Involvement:
             name=data["name"],
             role=data["role"],
             description=data["description"],
-            before=Placement.from_json(data["before"]),
-            after=Placement.from_json(data["after"]),
+            before=Change.from_json(data["before"]),
+            after=Change.from_json(data["after"]),
             first_position=_vec(data["first_position"]),
             last_position=_vec(data["last_position"]),
+            carried_in=bool(data["carried_in"]),
         )
 
 

@@ -262,7 +262,10 @@ def appearance_caption(
     colour: str, material: str, noun: str, pattern: str, accent: str | None, detail: str = ""
 ) -> str:
     """Return a one-sentence appearance caption like a captioner's (§V-A: name, class, caption)."""
-    words = [colour] if material in {"", colour} else [colour, material]
+    redundant = (
+        material in {"", colour, "wood" if colour == "wooden" else ""} or material in noun.split()
+    )
+    words = [colour] if redundant else [colour, material]
     text = " ".join([*words, noun])
     article = "An" if text[0] in "aeiou" else "A"
     phrase = PATTERN_PHRASES[pattern].format(accent=accent or "white")
@@ -300,12 +303,12 @@ DEFAULT_ITEMS: tuple[ItemSpec, ...] = (
     ItemSpec("water_bottle", "blue", "plastic", appeal=1.0),
     ItemSpec("lunch_box", "red", "plastic", appeal=3.0),
     ItemSpec("mug", "green", "ceramic", "dotted", "white", appeal=0.3),
-    ItemSpec("book", "blue", "paper", "striped", "white", appeal=0.5),
-    ItemSpec("paper_cup", "white", "paper", appeal=0.5),
-    ItemSpec("phone", "white", "plastic", appeal=0.3),
-    ItemSpec("laptop", "black", "plastic", appeal=0.4),
     ItemSpec("mug", "yellow", "ceramic", appeal=0.0),
+    ItemSpec("book", "blue", "paper", "striped", "white", appeal=0.5),
+    ItemSpec("phone", "white", "plastic", appeal=0.3),
     ItemSpec("book", "red", "paper", appeal=0.0),
+    ItemSpec("paper_cup", "white", "paper", appeal=0.5),
+    ItemSpec("laptop", "black", "plastic", appeal=0.4),
     ItemSpec("water_bottle", "green", "glass", appeal=0.0),
     ItemSpec("mug", "blue", "ceramic", "checked", "white", appeal=0.8),
 )
