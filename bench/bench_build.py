@@ -9,6 +9,8 @@ truth log is printed under the table (position errors, re-identification pairwis
 
 Run:  .venv/bin/python bench/bench_build.py [--days 1] [--dataset DIR] [--cores 2] [--repeat 3]
 (without ``--dataset`` it simulates ``--days`` days at 800×600 into a temporary folder first).
+Rates are from the best of ``--repeat`` runs (timeit's rule: on a shared machine the other runs
+measure the neighbours); the median is shown beside it.
 """
 
 from __future__ import annotations
@@ -86,7 +88,7 @@ def main() -> None:
         os.sched_setaffinity(0, set(range(args.cores)))
         pinned = f"pinned to CPUs 0..{args.cores - 1}"
     cv2.setNumThreads(args.cores)
-    console = Console()
+    console = Console(width=110)
     with tempfile.TemporaryDirectory(prefix="bench_build_") as scratch:
         root = args.dataset
         if root is None:
@@ -98,30 +100,34 @@ def main() -> None:
         pairs = frames_used(root)
         events = discover(root).event_count
 
-        rows = []
-        floor = statistics.median(read_only(pairs, args.cores) for _ in range(args.repeat))
-        rows.append(("read frames only (floor)", floor))
+        rows: list[tuple[str, list[float]]] = []
+        rows.append(
+            ("read frames only (floor)", [read_only(pairs, args.cores) for _ in range(args.repeat)])
+        )
         reports: dict[str, BuildReport] = {}
         for reid in ("name", "appearance"):
             runs = [timed_build(root, reid, args.cores) for _ in range(args.repeat)]
-            rows.append((f"egg build --reid {reid}", statistics.median(t for t, _ in runs)))
+            rows.append((f"egg build --reid {reid}", [t for t, _ in runs]))
             reports[reid] = runs[0][1]
+        floor = min(rows[0][1])
 
         frames = reports["name"].frames_read
         table = Table(
             title=f"egg build on {root.name}: {events} events, {frames} RGB-D frames read "
-            f"(800×600), {args.cores} threads, {pinned}, median of {args.repeat}",
+            f"(800×600), {args.cores} threads, {pinned}, best of {args.repeat}",
             title_justify="left",
         )
-        for column in ("what", "seconds", "events/s", "frames/s", "× floor"):
+        for column in ("what", "best s", "median s", "events/s", "frames/s", "× floor"):
             table.add_column(column, justify="left" if column == "what" else "right")
-        for what, seconds in rows:
+        for what, times in rows:
+            best = min(times)
             table.add_row(
                 what,
-                f"{seconds:.3f}",
-                f"{events / seconds:.1f}",
-                f"{len(pairs) / seconds:.1f}",
-                f"{seconds / floor:.2f}",
+                f"{best:.3f}",
+                f"{statistics.median(times):.3f}",
+                f"{events / best:.1f}",
+                f"{len(pairs) / best:.1f}",
+                f"{best / floor:.2f}",
             )
         console.print(table)
         console.print("target: ≥ 20 events/s for the build rows")

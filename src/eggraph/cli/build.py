@@ -53,6 +53,11 @@ def register(app: typer.Typer) -> None:
             True, "--progress/--no-progress", help="Show a progress bar."
         ),
         verbose: bool = typer.Option(False, "--verbose", "-v", help="Print every warning."),
+        truth: Path | None = typer.Option(
+            None,
+            "--truth",
+            help="After building, compare with a simulator truth log (measuring only).",
+        ),
     ) -> None:
         """Build (or with --append, extend) an Event-Grounding Graph from robot observations."""
         from eggraph.cli.common import fail_on_egg_error
@@ -84,3 +89,14 @@ def register(app: typer.Typer) -> None:
             save(report.graph, output, format=format)
         Console().print(report.summary())
         typer.echo(f"wrote {output}")
+        if truth is not None:
+            from eggraph.ingest.scoring import score_build
+
+            with fail_on_egg_error():
+                score = score_build(report, truth)
+            typer.echo(
+                f"against {truth}: position error median {score.percentile(50) * 100:.1f} cm, "
+                f"p95 {score.percentile(95) * 100:.1f} cm over {len(score.errors)} samples; "
+                f"re-id pairwise precision {score.precision:.3f}, recall {score.recall:.3f}, "
+                f"F1 {score.f1:.3f}"
+            )
