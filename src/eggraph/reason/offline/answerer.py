@@ -406,12 +406,12 @@ class _Solver:
             raise _UnanswerableError("the question names no object the graph holds")
         if not targets:
             raise _UnanswerableError(f"no object in the graph matches '{a.target.text}'")
-        if len(targets) > 1 or a.main.concepts or a.rank or a.anchor is not None:
-            if a.main.concepts or a.rank or a.order or a.anchor is not None or a.main.light:
-                try:
-                    chosen = self.select_objects(r)
-                except _UnanswerableError:
-                    chosen = []
+        constrained = not self.predicate_rooms and bool(
+            a.main.concepts or a.rank or a.order or a.anchor is not None or a.main.light
+        )
+        if len(targets) > 1 or constrained:
+            if constrained:
+                chosen = self.select_objects(r)  # no matching occasion: unknown, not a guess
                 if chosen:
                     if len(chosen) > 1:
                         r.confidence = min(r.confidence, 0.6)
@@ -451,13 +451,17 @@ class _Solver:
 
     def _last_seen(self, obj: ObjectNode, before: int | None = None) -> int:
         limit = self.now if before is None else before
-        times = [s.t for s in obj.positions if s.t <= limit]
-        times += [
-            self.graph.events[ev].end
-            for ev in self.graph.events_of(obj.id)
-            if self.graph.events[ev].end <= limit
-        ]
-        return max(times) if times else -1
+        sample = obj.position_at(limit)
+        best = sample.t if sample is not None else -1
+        events = self.graph.events
+        # event edges are appended as events are added, mostly in time order: read from the end
+        for ev in reversed(self.graph.events_of(obj.id)):
+            end = events[ev].end
+            if end <= limit:
+                best = max(best, end)
+                if events[ev].start < best - self.index.longest_event:
+                    break
+        return best
 
     # -- the focus operations ----------------------------------------------------------------
 

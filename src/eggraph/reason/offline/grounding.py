@@ -372,12 +372,15 @@ class GraphIndex:
         while i < len(lemmas):
             for size in (3, 2):
                 window = lemmas[i : i + size]
-                if (
-                    len(window) == size
-                    and not all(fixed[i : i + size])
-                    and frozenset(window) in _ACTIVITY_PHRASES
-                ):
-                    concepts.append(self.concept(window, " ".join(texts[i : i + size])))
+                if len(window) != size or all(fixed[i : i + size]):
+                    continue
+                loose = frozenset(
+                    lem for lem, f in zip(window, fixed[i : i + size], strict=True) if not f
+                )
+                key = frozenset(window) if frozenset(window) in _ACTIVITY_PHRASES else loose
+                if key in _ACTIVITY_PHRASES and len(key) > 1:
+                    # "take a phone call": the phrase "take a call" around the object "phone"
+                    concepts.append(self.concept(sorted(key), " ".join(texts[i : i + size])))
                     i += size
                     break
             else:
@@ -396,7 +399,7 @@ class GraphIndex:
         exact = [c.alternatives[0][0] for c in concepts]
         has_verb = any(not (lem <= CONSUMABLES) for lem in exact)
         out = list(concepts)
-        if not has_verb and light & {"have", "get", "grab"}:
+        if not has_verb and "have" in light:
             for lem in exact:
                 if lem <= BEVERAGES:
                     out.insert(0, self.concept(["drink"], "have"))

@@ -196,6 +196,8 @@ _FOCUS_NOUNS = frozenset(
         "color",
         "appearance",
         "look",
+        "like",
+        "looks",
         "describe",
         "description",
         "state",
@@ -514,8 +516,8 @@ class Analyzer:
             if tok.text in _PRONOUNS or lem in _PRONOUNS:
                 clause.pronoun = True
                 continue
-            if tok.kind == "name":
-                continue
+            if tok.kind == "name" or len(tok.text) == 1:
+                continue  # names are mentions; single letters ("x, y, z") carry nothing
             if (
                 not tok.is_content
                 or lem in SCAFFOLD

@@ -610,7 +610,7 @@ ACTIVITY_GROUPS: tuple[frozenset[str], ...] = tuple(
     for group in (
         "make coffee|brew|brew coffee|prepare coffee|coffee machine|espresso|brew espresso|"
         "pour coffee|fix coffee|get coffee|grab coffee",
-        "make tea|brew tea|prepare tea|steep tea|tea bag",
+        "make tea|brew tea|prepare tea|steep tea|tea bag|kettle tea|hot water tea|pour tea",
         "drink|sip|take a sip|have a drink|gulp|swallow|hydrate|coffee break|tea break",
         "work|use laptop|use computer|type|laptop|computer|keyboard|email|code|program|desk work|"
         "work at desk|write report|office work",
