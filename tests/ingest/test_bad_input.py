@@ -214,3 +214,39 @@ def test_the_summary_lists_skipped_events_and_warning_kinds(tmp_path: Path) -> N
     assert "1 added, 1 skipped" in text
     assert "batch_1/event_001.yaml" in text and "location: missing key" in text
     assert "missing or unreadable colour frame" in text
+
+
+def test_an_absurd_frame_range_is_refused_quickly(tmp_path: Path) -> None:
+    _, _, bad = two_events(tmp_path)
+    edit(bad, {"to_frame": 10**12})
+    (skipped,) = build(tmp_path).skipped
+    assert "no odometry for frame 1000000000000 (named by to_frame" in skipped.reason
+
+
+def test_an_unforeseen_error_in_one_event_skips_only_that_event(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    from eggraph.ingest import builder
+
+    _, _, bad = two_events(tmp_path)
+    real = builder.observe_event
+
+    def flaky(path: Path, *args: object) -> object:
+        if path == bad:
+            raise ValueError("boom")
+        return real(path, *args)  # type: ignore[arg-type]
+
+    monkeypatch.setattr(builder, "observe_event", flaky)
+    (skipped,) = build(tmp_path).skipped
+    assert skipped.reason == f"{bad}: unreadable event (ValueError: boom)"
+
+
+def test_a_graph_with_a_broken_build_record_is_refused(tmp_path: Path) -> None:
+    from eggraph.errors import DatasetError
+    from eggraph.graph import EventGroundingGraph
+
+    two_events(tmp_path)
+    graph = EventGroundingGraph()
+    graph.attributes["ingested"] = ["not", "a", "mapping"]
+    with pytest.raises(DatasetError, match="build record is not a mapping"):
+        build_graph(tmp_path, graph=graph, timezone="UTC", progress=False)

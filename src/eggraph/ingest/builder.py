@@ -33,13 +33,13 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+import cv2
 import numpy as np
 import numpy.typing as npt
 from rich.console import Console
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
 
-from eggraph.clock import zone
-from eggraph.errors import DatasetError, EggError
+from eggraph.errors import DatasetError, EggError, LookupFailed
 from eggraph.graph import EventGroundingGraph, ObjectNode, PositionSample, RoomNode, Vec3
 from eggraph.ingest.layout import CAMERA_FILE, FrameOdometry, discover, parse_odometry
 from eggraph.ingest.observe import EventObservation, Sighting, observe_event
@@ -87,7 +87,8 @@ def build_graph(
         dataset: the dataset folder: EGG layout (``batch_<n>/`` folders with event YAMLs,
             odometry and frames) or, without batches, observation records (``observations.jsonl``).
         camera: intrinsics, or a camera YAML; default ``<dataset>/camera.yaml``.
-        timezone: the scene's IANA timezone; default ``scene.yaml``'s, else the graph's, else UTC.
+        timezone: the scene's IANA timezone; default: the graph's when appending, else
+            ``scene.yaml``'s, else UTC. Appending with another timezone than the graph's fails.
         reid: ``"name"`` (names are identities) or ``"appearance"``, or a ``ReIdentifier``.
         captioner: a registered captioner name (``"offline"``) or a ``Captioners`` pair.
         graph: an existing graph to append to; events already ingested into it are skipped.
@@ -118,12 +119,11 @@ def build_graph(
         raise DatasetError(
             f"the graph's timezone is {graph.timezone}, not {timezone}", field="timezone"
         )
-    zone(graph.timezone)
     reid_name = reid if isinstance(reid, str) else type(reid).__name__
     identifier = get_reid(reid) if isinstance(reid, str) else reid
     captioners = get_captioners(captioner) if isinstance(captioner, str) else captioner
     report = BuildReport(graph, root, reid_name)
-    ingested: dict[str, str] = graph.attributes.setdefault(INGESTED, {}).setdefault("events", {})
+    ingested = _ingested(graph)
 
     if intrinsics is not None:
         pending = _pending(layout.batches, ingested, report)
@@ -139,6 +139,18 @@ def build_graph(
     assembler.finish()
     report.seconds = time.perf_counter() - began
     return report
+
+
+def _ingested(graph: EventGroundingGraph) -> dict[str, str]:
+    """Return (creating it) the graph's record of ingested events: YAML digest → dataset key."""
+    record = graph.attributes.setdefault(INGESTED, {})
+    events = record.setdefault("events", {}) if isinstance(record, dict) else None
+    if not isinstance(events, dict):
+        raise DatasetError(
+            "the graph's build record is not a mapping; cannot tell what was ingested",
+            field=f"attributes.{INGESTED}",
+        )
+    return events
 
 
 def _pending(
@@ -207,6 +219,11 @@ def _observe_all(
             return observe_event(path, root, camera, odometry)
         except EggError as err:
             return Skipped(_relative(path, root), err.one_line())
+        except (ValueError, TypeError, IndexError, OverflowError, OSError, cv2.error) as err:
+            # Input no check above foresaw: still one event lost with a reason, not a traceback.
+            return Skipped(
+                _relative(path, root), f"{path}: unreadable event ({type(err).__name__}: {err})"
+            )
 
     threads = workers or min(8, os.cpu_count() or 1)
     results: list[EventObservation] = []
@@ -325,7 +342,7 @@ class _Assembler:
     def _room(self, name: str) -> RoomNode:
         try:
             return self.graph.room_named(name)
-        except EggError:
+        except LookupFailed:
             self.report.rooms_added += 1
             return self.graph.add_room(name)
 
@@ -490,7 +507,7 @@ def _unique(graph: EventGroundingGraph, stem: str) -> str:
     while True:
         try:
             graph.object_named(f"{stem}_{k}")
-        except EggError:
+        except LookupFailed:
             return f"{stem}_{k}"
         k += 1
 

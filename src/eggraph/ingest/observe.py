@@ -180,8 +180,14 @@ def observe_event(
 
     start = pose_of(spec.from_frame, "from_frame")
     end = pose_of(spec.to_frame, "to_frame")
-    poses = [frames_odom[f] for f in range(spec.from_frame, spec.to_frame + 1) if f in frames_odom]
-    missing = spec.to_frame - spec.from_frame + 1 - len(poses)
+    span = spec.to_frame - spec.from_frame + 1
+    frame_ids = (
+        range(spec.from_frame, spec.to_frame + 1)  # the usual case: a short event
+        if span <= len(frames_odom)
+        else sorted(f for f in frames_odom if spec.from_frame <= f <= spec.to_frame)
+    )
+    poses = [frames_odom[f] for f in frame_ids if f in frames_odom]
+    missing = span - len(poses)
     if missing:
         warnings.append(
             f"{odom_path}: odometry gap, {missing} of frames {spec.from_frame}–{spec.to_frame} "
