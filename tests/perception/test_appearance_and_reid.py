@@ -71,6 +71,7 @@ class Seen:
     first: Vec3 | None
     last: Vec3 | None
     appearance: Appearance | None
+    size_m: float | None = 0.1
 
 
 def test_name_reid_uses_the_dataset_names() -> None:
@@ -97,6 +98,15 @@ def test_appearance_reid_matches_by_class_colour_and_place() -> None:
         Seen("z", "mug", (1.0, 0.0, 0.9), None, patch(BLUE)),  # a blue mug: new
     ]
     assert reid.assign(g, tracks, sightings) == [2, 1, None]
+
+
+def test_appearance_reid_keeps_identical_furniture_in_two_rooms_apart() -> None:
+    tracks = {1: Track(1, "table", patch(WHITE), (2.0, 1.5, 0.4), 0)}
+    far = Seen("t", "table", (14.0, 2.3, 0.4), None, patch(WHITE), size_m=1.2)
+    near = Seen("t", "table", (2.3, 1.5, 0.4), None, patch(WHITE), size_m=1.2)
+    reid = AppearanceReId()
+    assert reid.assign(EventGroundingGraph(), tracks, [far]) == [None]
+    assert reid.assign(EventGroundingGraph(), tracks, [near]) == [1]
 
 
 def test_appearance_reid_matches_each_object_once_per_event() -> None:

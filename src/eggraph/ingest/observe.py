@@ -72,6 +72,16 @@ class Sighting:
     last_extent: Extent | None = None
 
     @property
+    def size_m(self) -> float | None:
+        """Return the longest side (m) of the larger of the two visible extents, if measured."""
+        sides = [
+            max(h - lo for lo, h in zip(e.lo, e.hi, strict=True))
+            for e in (self.first_extent, self.last_extent)
+            if e is not None
+        ]
+        return max(sides) if sides else None
+
+    @property
     def located(self) -> bool:
         """Return whether at least one of the two positions was recovered."""
         return self.first is not None or self.last is not None

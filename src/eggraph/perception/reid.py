@@ -56,6 +56,11 @@ class SightingLike(Protocol):
     @property
     def appearance(self) -> Appearance | None: ...
 
+    @property
+    def size_m(self) -> float | None:
+        """The longest side (m) of what was seen of the object, None when not measured."""
+        ...
+
 
 class ReIdentifier(Protocol):
     """Assigns the sightings of one event to graph objects (an id) or to a new object (None).
@@ -101,13 +106,18 @@ class AppearanceReId:
     sighting is first seen to the object's last position. A pair is accepted when
     ``a >= min_appearance`` and the score reaches ``accept``: a near-identical look matches from
     anywhere (an object carried off while the robot was not watching), a fair look matches only
-    close to where the object was left. Pairs are taken best first, each object and sighting once.
+    close to where the object was left — except that an object larger than ``large_m`` (a table,
+    a chair, a plant: furniture does not wander off) matches only within ``large_reach_m`` of
+    where it was, so two identical tables in two rooms stay two tables. Pairs are taken best
+    first, each object and sighting once.
     """
 
     min_appearance: float = 0.4
     proximity_sigma_m: float = 0.35
     proximity_weight: float = 0.5
     accept: float = 0.8
+    large_m: float = 0.5
+    large_reach_m: float = 1.0
     keeps_names = False
 
     def score(self, sighting: SightingLike, track: Track) -> float | None:
@@ -124,6 +134,9 @@ class AppearanceReId:
         proximity = 0.0
         if seen is not None and track.position is not None:
             d = math.dist(seen, track.position)
+            size = sighting.size_m
+            if size is not None and size > self.large_m and d > self.large_reach_m:
+                return None
             proximity = math.exp(-0.5 * (d / self.proximity_sigma_m) ** 2)
         total = similarity + self.proximity_weight * proximity
         return total if total >= self.accept else None
