@@ -122,7 +122,11 @@ class Concept:
     alternatives: tuple[tuple[frozenset[str], float], ...]
     required: bool = True
     rivals: frozenset[str] = frozenset()
-    """Lemmas that contradict a *soft* concept: without them, a document missing it still fits."""
+    """Lemmas that contradict the concept (another food or drink than the one it names)."""
+    thing: frozenset[str] = frozenset()
+    """For a phrase about a food or drink ("make coffee"), that food or drink. Empty for a soft
+    concept (a food or drink word after a verb), which a document may miss unless it names a
+    rival."""
 
 
 @dataclass
@@ -339,7 +343,10 @@ class GraphIndex:
         """Return the concept for a lemma phrase: itself, its paraphrases, fuzzy neighbours."""
         key = tuple(words)
         alternatives: dict[frozenset[str], float] = {frozenset(key): EXACT}
-        groups = list(_ACTIVITY_GROUP_OF.get(key, ()))
+        # a food or drink word alone is the thing ("getting water"), not its verb ("to water")
+        groups = (
+            [] if len(key) == 1 and key[0] in CONSUMABLES else list(_ACTIVITY_GROUP_OF.get(key, ()))
+        )
         if len(key) > 1:
             groups += _ACTIVITY_PHRASES.get(frozenset(key), [])
         for gi in groups:
@@ -356,6 +363,13 @@ class GraphIndex:
                 if abs(len(word) - len(key[0])) <= 2:
                     alternatives.setdefault(frozenset({word}), FUZZY * score / 100)
         required = not (len(key) == 1 and _is_modifier_word(key[0]))
+        consumed = frozenset(key) & CONSUMABLES
+        if consumed and len(key) > 1:
+            # "make coffee": an event that says "brews tea" contradicts it, one that says "brews" not
+            kind = BEVERAGES if consumed <= BEVERAGES else FOODS
+            return Concept(
+                text, tuple(alternatives.items()), required, frozenset(kind - consumed), consumed
+            )
         return Concept(text, tuple(alternatives.items()), required)
 
     def phrase_concepts(
@@ -432,7 +446,11 @@ class GraphIndex:
                 for doc in self._docs_with_all(lemmas):
                     if weights.get(doc, 0.0) < weight:
                         weights[doc] = weight
-            if concept.rivals:
+            if concept.rivals and concept.thing:
+                rival_docs = set().union(*(self.postings.get(r, set()) for r in concept.rivals))
+                own = set().union(*(self.postings.get(t, set()) for t in concept.thing))
+                weights = {d: w for d, w in weights.items() if d in own or d not in rival_docs}
+            elif concept.rivals:
                 # soft: a document fits at half weight unless it names a rival
                 rival_docs = set().union(*(self.postings.get(r, set()) for r in concept.rivals))
                 soft.append((weights, rival_docs))
@@ -516,7 +534,11 @@ class GraphIndex:
         counted = 0
         for concept in concepts:
             best = max((w for lem, w in concept.alternatives if lem <= words), default=0.0)
-            if best == 0.0 and concept.rivals and not (concept.rivals & words):
+            if concept.thing and concept.rivals & words and not concept.thing & words:
+                best = 0.0  # "brews tea" is not making coffee
+            elif (
+                best == 0.0 and concept.rivals and not concept.thing and not concept.rivals & words
+            ):
                 best = SOFT
             if best == 0.0:
                 if concept.required:

@@ -23,7 +23,7 @@ from __future__ import annotations
 
 import re
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from enum import Enum
 from typing import TYPE_CHECKING
 
@@ -32,6 +32,7 @@ from eggraph.reason.base import Modality
 from eggraph.reason.offline.grounding import Concept, GraphIndex
 from eggraph.reason.offline.lexicon import (
     COLOURS,
+    CONSUMABLES,
     LIGHT_VERBS,
     MATERIALS,
     NEGATIONS,
@@ -225,7 +226,6 @@ _FOCUS_NOUNS = frozenset(
         "whole",
         "entire",
         "kind",
-        "type",
         "sort",
         "material",
         "pattern",
@@ -259,6 +259,13 @@ MOTION = frozenset(
     ]
 )
 """Verbs that, with an object and a room, say only that the object came to be in the room."""
+_PHRASAL: dict[tuple[str, str], tuple[str, ...]] = {
+    ("leave", "with"): ("take", "away"),
+    ("walk", "off"): ("take", "away"),
+    ("get", "rid"): ("throw", "away"),
+    ("make", "off"): ("take", "away"),
+}
+"""Verb + function word pairs that mean another verb phrase (the function word is a stop word)."""
 _PHRASAL_AFTER = frozenset(["look", "go", "run", "chase", "name", "ask", "take", "come"])
 _HEAD_FILLERS = frozenset(
     [
@@ -533,6 +540,14 @@ class Analyzer:
                 or lem in drop
             ):
                 continue
+            nxt = tokens[i + 1].text if i + 1 < len(tokens) else ""
+            if (lem, nxt) in _PHRASAL:
+                # "leaving with something" is taking it away; "get rid of" is throwing away
+                for part in _PHRASAL[(lem, nxt)]:
+                    residual_lemmas.append(part)
+                    residual_texts.append(tok.text)
+                    fixed.append(False)
+                continue
             residual_lemmas.append(lem)
             residual_texts.append(tok.text)
             fixed.append(False)
@@ -638,6 +653,7 @@ class Analyzer:
                 if (
                     not found
                     and size == 1
+                    and key[0] not in CONSUMABLES
                     and _after_determiner(tokens, i, index)
                     and not (i + 1 < len(tokens) and tokens[i + 1].is_content)
                 ):
@@ -804,22 +820,20 @@ class Analyzer:
             a.focus = Focus.ACTIVITY
 
 
-_SUBSUMED = 0.6
-
-
 def _discount(concept: Concept, named: set[str]) -> Concept:
-    """Weaken paraphrases that only repeat an object the clause already names.
+    """Drop paraphrases that only repeat an object the clause already names.
 
     "work on the laptop": the paraphrase "laptop" of "work" is no evidence of working when the
-    laptop is required anyway; it still matches, below an event that says "works".
+    laptop is required anyway ("picks up the laptop" is not working); the exact words stay.
     """
     if not named:
         return concept
     alternatives = tuple(
-        (lemmas, weight if k == 0 or not lemmas <= named else min(weight, _SUBSUMED))
+        (lemmas, weight)
         for k, (lemmas, weight) in enumerate(concept.alternatives)
+        if k == 0 or not lemmas <= named
     )
-    return Concept(concept.text, alternatives, concept.required, concept.rivals)
+    return replace(concept, alternatives=alternatives)
 
 
 def _in(i: int, span: tuple[int, int] | None) -> bool:

@@ -625,7 +625,7 @@ ACTIVITY_GROUPS: tuple[frozenset[str], ...] = tuple(
         "talk|chat|discuss|converse|conversation|meeting|meet",
         "put|place|set|leave|drop|set down|put down|place down|rest|deposit|put away|store",
         "take|pick|pick up|grab|lift|fetch|collect|get|retrieve",
-        "move|carry|bring|relocate|transfer|transport|shift|take to|bring to",
+        "move|carry|bring|relocate|transfer|transport|shift",
         "open|unlock|open up",
         "close|shut|lock|close up",
         "turn on|switch on|power on|activate|start|boot|turn|switch",
