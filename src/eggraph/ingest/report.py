@@ -86,8 +86,9 @@ class BuildReport:
             table.add_row(
                 "time span",
                 f"{format_wall(span[0], g.timezone)} → {format_wall(span[1], g.timezone)} "
-                f"({hours:.1f} h, {g.timezone})",
+                f"({hours:.1f} h)",
             )
+        table.add_row("timezone", g.timezone)
         table.add_row(
             "work",
             f"{self.frames_read} frames read in {self.seconds:.2f} s ({self.events_per_second:.1f} events/s)",
