@@ -36,8 +36,13 @@ def register(app: typer.Typer) -> None:
             help="Re-identification: 'name' (names are identities) or 'appearance'.",
         ),
         captioner: str = typer.Option(
-            "offline", "--captioner", help="Captioner for objects and events (registered name)."
+            "offline", "--captioner", help="Captioners for objects and events: offline or vlm."
         ),
+        model: str | None = typer.Option(None, "--model", help="The VLM for --captioner vlm."),
+        base_url: str | None = typer.Option(
+            None, "--base-url", help="OpenAI-compatible endpoint for --captioner vlm."
+        ),
+        no_cache: bool = typer.Option(False, "--no-cache", help="Do not cache VLM replies."),
         append: bool = typer.Option(
             False,
             "--append",
@@ -63,7 +68,12 @@ def register(app: typer.Typer) -> None:
         from eggraph.cli.common import fail_on_egg_error
         from eggraph.formats import load, save
         from eggraph.ingest import build_graph
+        from eggraph.perception.captioning import captioner_names
 
+        if captioner not in captioner_names():
+            from eggraph.reason.llm.plugins import LLMSettings, register_captioners
+
+            register_captioners(LLMSettings(model=model, base_url=base_url, no_cache=no_cache))
         with fail_on_egg_error():
             graph = load(output) if append and output.exists() else None
             report = build_graph(
