@@ -10,9 +10,11 @@ from __future__ import annotations
 
 from collections import OrderedDict
 
+from eggraph.errors import ReasonerError
 from eggraph.graph import EventGroundingGraph
 from eggraph.reason.offline.grounding import GraphIndex
 from eggraph.reason.offline.intent import Analysis, Analyzer
+from eggraph.reason.offline.semantic import SemanticMatcher, default_matcher
 
 
 class OfflineEngine:
@@ -20,9 +22,18 @@ class OfflineEngine:
 
     Args:
         cache_size: how many analyses to keep (a planner and an answerer need one each time).
+        semantic: the optional embedding fallback: "auto" (used when the ``semantic`` extra is
+            installed), a ``SemanticMatcher``, or None (lexical only).
     """
 
-    def __init__(self, cache_size: int = 64) -> None:
+    def __init__(
+        self, cache_size: int = 64, semantic: SemanticMatcher | str | None = "auto"
+    ) -> None:
+        if isinstance(semantic, str):
+            if semantic != "auto":
+                raise ReasonerError(f"semantic must be a matcher, None or 'auto', not {semantic!r}")
+            semantic = default_matcher()
+        self.semantic: SemanticMatcher | None = semantic
         self._indexes: dict[int, GraphIndex] = {}
         self._analyses: OrderedDict[tuple[int, str, int], Analysis] = OrderedDict()
         self._cache_size = cache_size
@@ -31,7 +42,7 @@ class OfflineEngine:
         """Return the (possibly cached) index of ``graph``, rebuilt if the graph changed."""
         found = self._indexes.get(id(graph))
         if found is None or found.graph is not graph or found.stale(graph):
-            found = GraphIndex(graph)
+            found = GraphIndex(graph, self.semantic)
             self._indexes[id(graph)] = found
             self._analyses.clear()
         return found

@@ -15,6 +15,7 @@ Every match returns the ids of nodes that exist; nothing here can invent a node 
 from __future__ import annotations
 
 import heapq
+import logging
 from bisect import bisect_left, bisect_right
 from collections.abc import Callable, Collection, Iterable, Iterator, Sequence
 from dataclasses import dataclass, field
@@ -42,7 +43,10 @@ from eggraph.reason.offline.lexicon import (
     SIZES,
     STOPWORDS,
 )
+from eggraph.reason.offline.semantic import MAX_DOCS, SemanticMatcher
 from eggraph.reason.offline.text import lemmas_of, name_key, phrase_key
+
+logger = logging.getLogger(__name__)
 
 EXACT = 1.0
 SYNONYM = 0.85
@@ -148,8 +152,10 @@ class GraphIndex:
         graph: the graph to index; its rooms, objects, events and edges are read, never changed.
     """
 
-    def __init__(self, graph: EventGroundingGraph) -> None:
+    def __init__(self, graph: EventGroundingGraph, semantic: SemanticMatcher | None = None) -> None:
         self.graph = graph
+        self.semantic = semantic
+        self.doc_texts: list[str] = []
         self.signature = self._signature(graph)
         self.room_keys: dict[tuple[str, ...], dict[int, float]] = {}
         self.object_keys: dict[tuple[str, ...], dict[int, float]] = {}
@@ -278,6 +284,7 @@ class GraphIndex:
                 doc_ids[key] = doc
                 lemmas = text_lemmas(event.summary).union(*(text_lemmas(r) for r in roles))
                 self.docs.append(lemmas)
+                self.doc_texts.append(" ".join((event.summary, *roles)))
                 self.events_of_doc.append([])
                 for lem in lemmas:
                     self.postings.setdefault(lem, set()).add(doc)
@@ -435,7 +442,25 @@ class GraphIndex:
         return softened
 
     def match_docs(self, concepts: Sequence[Concept]) -> dict[int, float]:
-        """Return doc id → mean concept weight, for docs matching every required concept."""
+        """Return doc id → mean concept weight, for docs matching every required concept.
+
+        When no document matches lexically and the optional semantic matcher is present, the
+        documents whose embedding is close to the activity phrase match with their similarity.
+        """
+        found = self._match_docs(concepts)
+        if found or not concepts or self.semantic is None or len(self.docs) > MAX_DOCS:
+            return found
+        phrase = " ".join(c.text for c in concepts)
+        try:
+            similarities = self.semantic.match(phrase, self.doc_texts)
+        except Exception:
+            logger.exception("semantic matching failed; continuing without it")
+            self.semantic = None
+            return found
+        threshold = self.semantic.threshold
+        return {d: sim for d, sim in enumerate(similarities) if sim >= threshold}
+
+    def _match_docs(self, concepts: Sequence[Concept]) -> dict[int, float]:
         if not concepts:
             return {}
         per_concept: list[tuple[Concept, dict[int, float]]] = []
