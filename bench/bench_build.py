@@ -7,7 +7,7 @@ back-project, appearance, re-identification, graph assembly). The target is ≥ 
 cores; the process is pinned to the first ``--cores`` CPUs when it can be. Accuracy against the
 truth log is printed under the table (position errors, re-identification pairwise P/R/F1).
 
-Run:  .venv/bin/python bench/bench_build.py [--days 1] [--dataset DIR] [--cores 2] [--repeat 3]
+Run:  .venv/bin/python bench/bench_build.py [--days 3] [--dataset DIR] [--cores 2] [--repeat 3]
 (without ``--dataset`` it simulates ``--days`` days at 800×600 into a temporary folder first).
 Rates are from the best of ``--repeat`` runs (timeit's rule: on a shared machine the other runs
 measure the neighbours); the median is shown beside it.
@@ -77,7 +77,7 @@ def main() -> None:
     parser.add_argument(
         "--dataset", type=Path, help="an existing rendered dataset (default: simulate)"
     )
-    parser.add_argument("--days", type=int, default=1, help="days to simulate without --dataset")
+    parser.add_argument("--days", type=int, default=3, help="days to simulate without --dataset")
     parser.add_argument("--seed", type=int, default=1)
     parser.add_argument("--cores", type=int, default=2, help="CPUs to pin to and threads to use")
     parser.add_argument("--repeat", type=int, default=3, help="runs per row (the median is shown)")
