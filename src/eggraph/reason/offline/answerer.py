@@ -602,7 +602,15 @@ class _Solver:
             raise _UnanswerableError(self.why_no_events())
         located = [e for e in events if e.room is not None]
         if not located:
-            raise _UnanswerableError(f"events {_ids(events)} have no room")
+            # a graph without a room layer (a caption memory): the robot's place is the answer
+            event = self.pick_event(events, r)
+            if event.position is None:
+                raise _UnanswerableError(f"events {_ids(events)} have no room and no position")
+            r.position = event.position
+            r.text = "at " + _fmt_position(event.position)
+            r.nodes_used.append(event.id)
+            r.because = f"event {_cite(event, self.tz)} was observed from {r.text}"
+            return
         if a.rank is not None:
             tally: Counter[int] = Counter()
             for e in located:
