@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+from collections.abc import Container
 from pathlib import Path
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
@@ -59,7 +60,7 @@ class _Record(BaseModel):
 
 
 def read_records(
-    path: Path, known: set[str] | dict[str, str]
+    path: Path, known: Container[str]
 ) -> tuple[list[EventObservation], list[tuple[str, str]], int]:
     """Return the records of ``path`` not in ``known`` (digests), the bad ones, and the known count.
 
