@@ -165,6 +165,8 @@ class GraphIndex:
         self.docs: list[frozenset[str]] = []
         self.events_of_doc: list[list[int]] = []
         self.doc_of_event: dict[int, int] = {}
+        self.objects_of_doc: dict[int, dict[int, int]] = {}
+        """Per event text: object id → how many of its events involve the object (role edges)."""
         self.postings: dict[str, set[int]] = {}
         self._build_rooms()
         self._build_objects()
@@ -290,6 +292,10 @@ class GraphIndex:
                     self.postings.setdefault(lem, set()).add(doc)
             self.events_of_doc[doc].append(event.id)
             self.doc_of_event[event.id] = doc
+            tally = self.objects_of_doc.setdefault(doc, {})
+            for edge in graph.edges_of_event(event.id):
+                if edge.kind == "role":
+                    tally[edge.node] = tally.get(edge.node, 0) + 1
 
     # -- rooms and objects -------------------------------------------------------------------
 

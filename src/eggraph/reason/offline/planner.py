@@ -16,6 +16,7 @@ from __future__ import annotations
 from eggraph.graph import EventGroundingGraph, View
 from eggraph.prune import TimeWindow
 from eggraph.reason.offline.engine import OfflineEngine
+from eggraph.reason.offline.grounding import GraphIndex
 from eggraph.reason.offline.intent import Analysis, Focus
 from eggraph.reason.offline.selection import (
     anchor_events,
@@ -107,6 +108,15 @@ class OfflinePlanner:
         if needs_history(a):
             events = set(scores) if scores is not None else set()
             return frozenset(objects), frozenset(events | anchors)
+        if (
+            a.rank is not None
+            and a.rank_by == "count"
+            and targets
+            and main.concepts
+            and view.is_whole_graph
+            and a.anchor is None
+        ):
+            return frozenset(), frozenset(self._ranked(a, targets, index))
         if scores is None:
             scores = {
                 ev: 1.0
@@ -147,6 +157,33 @@ class OfflinePlanner:
             if len(found) >= _KEEP_EXTREMES:
                 break
         return found
+
+    @staticmethod
+    def _ranked(a: Analysis, targets: set[int], index: GraphIndex) -> set[int]:
+        """Return the matching events of the most (least) often used targets, from doc tallies.
+
+        "Which mug was used most often for coffee?" over a whole lifetime: the per-text tallies
+        of the index give each mug's count in O(matching texts); E_Q is then the winners'
+        matching events, not every coffee event ever.
+        """
+        docs = index.match_docs(a.main.concepts)
+        if not docs:
+            return set()
+        floor = max(docs.values()) - _TIER
+        chosen = {d for d, score in docs.items() if score >= floor}
+        tally = dict.fromkeys(targets, 0)
+        for doc in chosen:
+            for obj, n in index.objects_of_doc.get(doc, {}).items():
+                if obj in tally:
+                    tally[obj] += n
+        best = max(tally.values()) if a.rank == "most" else min(tally.values())
+        winners = {o for o, n in tally.items() if n == best}
+        return {
+            ev
+            for o in winners
+            for ev in index.graph.events_of(o)
+            if index.doc_of_event.get(ev) in chosen
+        }
 
 
 def _single(a: Analysis) -> bool:
