@@ -49,13 +49,18 @@ def build(n_events: int, seed: int = 0) -> EventGroundingGraph:
     rng = random.Random(seed)
     graph = EventGroundingGraph("Europe/Helsinki")
     rooms = [graph.add_room(f"room_{i}", (i * 4.0, 0.0, 0.0)).id for i in range(10)]
-    objects = [graph.add_object(f"object_{i}", "mug", "a mug").id for i in range(max(2, n_events // 10))]
+    objects = [
+        graph.add_object(f"object_{i}", "mug", "a mug").id for i in range(max(2, n_events // 10))
+    ]
     for k in range(n_events):
         start = BASE + k * MINUTE
         a, b = rng.sample(objects, 2)
         room = rooms[rng.randrange(10)]
         graph.add_event(
-            start, start + 40 * S, "person makes coffee", room=room,
+            start,
+            start + 40 * S,
+            "person makes coffee",
+            room=room,
             roles={a: "mug used for coffee", b: "placed on the table"},
             poses=(ObservationPose(start, Pose((1.0, 2.0, 1.2))),),
         )
@@ -73,7 +78,8 @@ def best_of(fn: Callable[[], object], repeat: int = 30) -> float:
     return best * 1000
 
 
-def measure(n: int) -> dict[str, float]:
+def time_graph(n: int, path: Path) -> dict[str, float]:
+    """Build a graph of ``n`` events, time the operators on it, and save it to ``path``."""
     gc.collect()
     before = rss_bytes()
     t0 = time.perf_counter()
@@ -100,12 +106,17 @@ def measure(n: int) -> dict[str, float]:
         "bytes/event": per_event,
         "build s": build_s,
     }
+    t0 = time.perf_counter()
+    eggraph.save(graph, path)
+    row["save s"] = time.perf_counter() - t0
+    return row
+
+
+def measure(n: int) -> dict[str, float]:
+    """Return one table row: operator times, RAM per event, build, save and load times."""
     with tempfile.TemporaryDirectory() as tmp:
         path = Path(tmp) / "g.json"
-        t0 = time.perf_counter()
-        eggraph.save(graph, path)
-        row["save s"] = time.perf_counter() - t0
-        del graph, full, windowed
+        row = time_graph(n, path)
         gc.collect()
         t0 = time.perf_counter()
         eggraph.load(path)
@@ -114,20 +125,30 @@ def measure(n: int) -> dict[str, float]:
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
     parser.add_argument("--sizes", type=int, nargs="+", default=[1000, 10_000, 100_000, 1_000_000])
     args = parser.parse_args()
     rows = [measure(n) for n in args.sizes]
-    table = Table(title="eggraph core: pruning a fixed-size result from growing graphs (best of 30)")
+    table = Table(
+        title="eggraph core: pruning a fixed-size result from growing graphs (best of 30)"
+    )
     for key in rows[0]:
         table.add_column(key, justify="right")
     for row in rows:
-        table.add_row(*(f"{v:,.0f}" if k in {"events", "bytes/event"} else f"{v:.3f}" for k, v in row.items()))
-    console = Console()
+        table.add_row(
+            *(f"{v:,.0f}" if k in {"events", "bytes/event"} else f"{v:.3f}" for k, v in row.items())
+        )
+    console = Console(width=170)
     console.print(table)
     first, last = rows[0]["staged ms"], rows[-1]["staged ms"]
-    console.print(f"staged growth {int(rows[0]['events']):,} → {int(rows[-1]['events']):,} events: {last / first:.2f}×")
-    console.print("command: .venv/bin/python bench/bench_graph.py --sizes " + " ".join(map(str, args.sizes)))
+    console.print(
+        f"staged growth {int(rows[0]['events']):,} → {int(rows[-1]['events']):,} events: {last / first:.2f}×"
+    )
+    console.print(
+        "command: .venv/bin/python bench/bench_graph.py --sizes " + " ".join(map(str, args.sizes))
+    )
 
 
 if __name__ == "__main__":
