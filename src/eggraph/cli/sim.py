@@ -12,6 +12,11 @@ from rich.table import Table
 from eggraph.cli.common import fail_on_egg_error
 from eggraph.errors import EggError
 from eggraph.sim import CameraSpec, check_dataset, simulate
+from eggraph.sim.dataset import (
+    DEFAULT_FRAMES_PER_EVENT,
+    DEFAULT_OBSERVE_FRACTION,
+    DEFAULT_QUESTIONS,
+)
 
 
 def register(app: typer.Typer) -> None:
@@ -37,12 +42,16 @@ def register(app: typer.Typer) -> None:
             None, "--activities-per-day", help="Fixed activity count per day (default: by habit)."
         ),
         observe_fraction: float = typer.Option(
-            0.55, "--observe-fraction", help="How often the robot is there (0..1; 1 = always)."
+            DEFAULT_OBSERVE_FRACTION,
+            "--observe-fraction",
+            help="How often the robot is there (0..1; 1 = always).",
         ),
         frames_per_event: int = typer.Option(
-            3, "--frames-per-event", help="Frames per event (≥ 2)."
+            DEFAULT_FRAMES_PER_EVENT, "--frames-per-event", help="Frames per event (≥ 2)."
         ),
-        questions: int = typer.Option(100, "--questions", help="Number of questions to generate."),
+        questions: int = typer.Option(
+            DEFAULT_QUESTIONS, "--questions", help="Number of questions to generate."
+        ),
         width: int | None = typer.Option(None, "--width", help="Image width (intrinsics scale)."),
         height: int | None = typer.Option(
             None, "--height", help="Image height (intrinsics scale)."

@@ -84,6 +84,9 @@ Pose2 = tuple[float, float, float]
 DATASET_MARKER = "eggraph simulated dataset"
 DEFAULT_ROOMS = 5
 DEFAULT_OBJECTS = 18
+DEFAULT_OBSERVE_FRACTION = 0.55
+DEFAULT_FRAMES_PER_EVENT = 3
+DEFAULT_QUESTIONS = 100
 PERSON_TORSO_Z = 1.15
 _OWN_FILES = (
     "README.txt",
@@ -128,9 +131,9 @@ def simulate(
     camera: CameraSpec | None = None,
     progress: bool = True,
     activities_per_day: int | None = None,
-    observe_fraction: float = 0.55,
-    frames_per_event: int = 3,
-    questions: int = 100,
+    observe_fraction: float = DEFAULT_OBSERVE_FRACTION,
+    frames_per_event: int = DEFAULT_FRAMES_PER_EVENT,
+    questions: int = DEFAULT_QUESTIONS,
 ) -> SimSummary:
     """Write a simulated dataset to ``out_dir`` and return what was written.
 
@@ -159,13 +162,14 @@ def simulate(
         {
             "render": render,
             "frames_per_event": frames_per_event,
+            "questions": questions,
             "rooms": len(world.rooms),
             "objects": sum(o.portable for o in world.objects.values()),
         }
     )
     writer = _Writer(out_dir, world, log, camera, seed, frames_per_event)
     observed = [a for a in log.activities if a.observed]
-    background: Callable[[], int] | None = None
+    background: list[Callable[[], int]] = []
     if render:
         with Progress(disable=not progress, transient=True) as bar:
             task = bar.add_task("rendering events", total=len(observed))
@@ -174,9 +178,8 @@ def simulate(
                 bar.advance(task)
         writer.finish_batches()
     else:
-
-        def background() -> int:
-            return writer.write_observations(observed)
+        background.append(lambda: writer.write_observations(observed))
+    background.append(writer.write_truth)
 
     def foreground() -> QuestionSet:
         made = question_maker.generate(log, seed, questions)
@@ -205,37 +208,39 @@ def simulate(
     )
 
 
-def _alongside(background: Callable[[], int] | None, foreground: Callable[[], T]) -> tuple[int, T]:
-    """Run ``background`` (a writer returning its byte count) in a forked process while
+def _alongside(background: list[Callable[[], int]], foreground: Callable[[], T]) -> tuple[int, T]:
+    """Run each ``background`` writer (returning its byte count) in a forked process while
     ``foreground`` runs here, where POSIX fork exists; otherwise one after the other.
 
-    Long ``--no-render`` histories spend as long writing observation records as writing the
-    truth log and the questions, so a 2-core machine does both at once. Output bytes do not
-    depend on which way it ran.
+    Long ``--no-render`` histories spend longer writing the observation records and the truth
+    log than simulating them, so a 2-core machine writes them at the same time. The bytes
+    written do not depend on which way it ran. Returns the background byte total and the
+    foreground's result.
     """
-    if background is None:
-        return 0, foreground()
-    if "fork" not in multiprocessing.get_all_start_methods():
-        return background(), foreground()
+    if "fork" not in multiprocessing.get_all_start_methods() or len(background) == 1:
+        return sum(job() for job in background), foreground()
     context = multiprocessing.get_context("fork")
     results = context.SimpleQueue()
 
-    def child() -> None:
+    def child(job: Callable[[], int]) -> None:
         try:
-            results.put((background(), None))
+            results.put((job(), None))
         except BaseException as err:  # reported to the parent, which raises it
             results.put((0, err.args[0] if err.args else repr(err)))
 
-    process = context.Process(target=child, daemon=True)
-    process.start()
+    processes = [context.Process(target=child, args=(job,), daemon=True) for job in background]
+    for process in processes:
+        process.start()
     try:
         value = foreground()
     finally:
-        written, problem = results.get()
-        process.join()
-    if problem is not None:
-        raise EggError(f"writing in the background failed: {problem}")
-    return int(written), value
+        outcomes = [results.get() for _ in processes]
+        for process in processes:
+            process.join()
+    problems = [problem for _, problem in outcomes if problem is not None]
+    if problems:
+        raise EggError(f"writing in the background failed: {problems[0]}")
+    return sum(int(written) for written, _ in outcomes), value
 
 
 def _prepare(out_dir: Path) -> None:
@@ -298,6 +303,9 @@ class _Writer:
         self._preview: Renderer | None = None
         self._static: dict[str, list[tuple[Part, int]]] = {}
         self.min_pixels = max(6, round(25 * camera.width * camera.height / 480_000))
+        small = camera.scaled(max(32, camera.width // 4), max(24, camera.height // 4))
+        self.preview_camera = small
+        self.preview_pixels = max(3.0, 12.0 * small.width * small.height / 30_000)
 
     def add(self, count: int) -> None:
         self.bytes_written += count
@@ -414,10 +422,7 @@ class _Writer:
     def _renderers(self) -> tuple[Renderer, Renderer]:
         if self._renderer is None or self._preview is None:
             self._renderer = Renderer(self.camera)
-            small = self.camera.scaled(
-                max(32, self.camera.width // 4), max(24, self.camera.height // 4)
-            )
-            self._preview = Renderer(small)
+            self._preview = Renderer(self.preview_camera)
         return self._renderer, self._preview
 
     def _static_parts(self, room: str) -> list[tuple[Part, int]]:
@@ -468,11 +473,16 @@ class _Writer:
         ends = (0, len(states) - 1)
 
         def visibility(pose: RobotPose) -> float:
+            """Score a pose by how well the first and last frames show each object and the person.
+
+            An object scores fully once it covers ``self.preview_pixels`` preview pixels (about
+            190 pixels at 800×600), so the robot prefers views where nothing is only a sliver.
+            """
             score = 0.0
             for k in ends:
                 frame = preview.render(room, scenes[k], pose, 0)
                 counts = np.bincount(frame.instance.ravel(), minlength=max(targets) + 1)
-                score += sum(min(1.0, counts[t] / 3.0) for t in targets)
+                score += sum(min(1.0, counts[t] / self.preview_pixels) for t in targets)
             return score
 
         candidates = self.planner.candidates(
@@ -602,8 +612,11 @@ class _Writer:
         )
         captions = {name: obj.caption for name, obj in self.world.objects.items()}
         self.add(write_json(out / "object_captions.json", captions))
-        self.add(write_json(out / "truth.json", self.log.to_json()))
         self.add(write_text(out / "README.txt", readme_text(self.log, self.camera)))
+
+    def write_truth(self) -> int:
+        """Write ``truth.json``; return the byte count."""
+        return write_json(self.out_dir / "truth.json", self.log.to_json())
 
 
 def iter_event_yamls(root: Path) -> Iterator[Path]:
@@ -615,11 +628,35 @@ def iter_event_yamls(root: Path) -> Iterator[Path]:
         yield from sorted(batch.glob("event_*.yaml"))
 
 
+def regenerate_command(log: TruthLog, camera: CameraSpec) -> str:
+    """Return the ``egg sim`` command line that writes this dataset again."""
+    o = log.options
+    words = [
+        f"egg sim --seed {log.seed} --days {log.days}",
+        f"--rooms {o['rooms']}",
+        f"--objects {o['objects']}",
+    ]
+    if o["activities_per_day"] is not None:
+        words.append(f"--activities-per-day {o['activities_per_day']}")
+    if o["observe_fraction"] != DEFAULT_OBSERVE_FRACTION:
+        words.append(f"--observe-fraction {o['observe_fraction']}")
+    if o["frames_per_event"] != DEFAULT_FRAMES_PER_EVENT:
+        words.append(f"--frames-per-event {o['frames_per_event']}")
+    if not o["render"]:
+        words.append("--no-render")
+    if (camera.width, camera.height) != (CameraSpec().width, CameraSpec().height):
+        words.append(f"--width {camera.width} --height {camera.height}")
+    if o["questions"] != DEFAULT_QUESTIONS:
+        words.append(f"--questions {o['questions']}")
+    return " ".join([*words, "-o DIR"])
+
+
 def readme_text(log: TruthLog, camera: CameraSpec) -> str:
     """Return ``DIR/README.txt``: the layout and the conventions a reader must follow."""
     c = camera
     return f"""{DATASET_MARKER} (eggraph.sim), seed {log.seed}, {log.days} day(s) from {log.start_date},
-scene timezone {log.timezone}. Regenerate with: egg sim --seed {log.seed} --days {log.days} -o DIR
+scene timezone {log.timezone}. Regenerate with:
+  {regenerate_command(log, camera)}
 
 All paths inside files are relative to this folder (the dataset root).
 

@@ -8,13 +8,14 @@ from __future__ import annotations
 
 import io
 import json
+import re
+from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
 import cv2
 import numpy as np
 import numpy.typing as npt
-import yaml
 
 from eggraph.errors import EggError
 
@@ -47,27 +48,57 @@ def write_json(path: Path, data: Any) -> int:
     return write_text(path, json_text(data) + "\n")
 
 
-_BaseDumper: type[yaml.SafeDumper] = getattr(yaml, "CSafeDumper", yaml.SafeDumper)
+_PLAIN_KEY = re.compile(r"[A-Za-z_][A-Za-z0-9_.-]*")
+_RESERVED = {"null", "true", "false", "yes", "no", "on", "off", "y", "n", "~"}
 
 
-class _Dumper(_BaseDumper):  # type: ignore[valid-type,misc]
-    """Block style for mappings, flow style for points and point lists (mask polygons)."""
+def yaml_text(data: Mapping[str, Any]) -> str:
+    """Return block-style YAML for a mapping, keys sorted, lists and scalars in flow style.
+
+    Flow values are written as JSON, which is YAML's flow syntax; floats always carry a dot so
+    a YAML 1.1 reader (PyYAML) reads ``1.0e-06`` as a float, not a string. Writing this small
+    subset directly keeps event files with long mask polygons fast to produce.
+    """
+    lines: list[str] = []
+    _emit(data, 0, lines)
+    return "\n".join(lines) + "\n"
 
 
-def _represent_list(dumper: yaml.SafeDumper, data: list[Any]) -> yaml.Node:
-    flat = all(isinstance(x, int | float) for x in data)
-    points = all(isinstance(x, list) and all(isinstance(y, int | float) for y in x) for x in data)
-    return dumper.represent_sequence(
-        "tag:yaml.org,2002:seq", data, flow_style=bool(data) and (flat or points)
-    )
+def _emit(mapping: Mapping[str, Any], indent: int, lines: list[str]) -> None:
+    pad = " " * indent
+    for key in sorted(mapping):
+        value = mapping[key]
+        name = (
+            key if _PLAIN_KEY.fullmatch(key) and key.lower() not in _RESERVED else json.dumps(key)
+        )
+        if isinstance(value, Mapping) and value:
+            lines.append(f"{pad}{name}:")
+            _emit(value, indent + 2, lines)
+        else:
+            lines.append(f"{pad}{name}: {_flow(value)}")
 
 
-_Dumper.add_representer(list, _represent_list)
-
-
-def yaml_text(data: Any) -> str:
-    """Return YAML with sorted keys; lists of numbers stay on few lines."""
-    return yaml.dump(data, Dumper=_Dumper, sort_keys=True, allow_unicode=True, width=1_000_000)
+def _flow(value: Any) -> str:
+    if value is None:
+        return "null"
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, int):
+        return str(value)
+    if isinstance(value, float):
+        text = repr(value)
+        if "e" in text and "." not in text:
+            text = text.replace("e", ".0e")
+        return text
+    if isinstance(value, str):
+        return json.dumps(value, ensure_ascii=False)
+    if isinstance(value, Mapping):
+        return (
+            "{" + ", ".join(f"{json.dumps(k)}: {_flow(v)}" for k, v in sorted(value.items())) + "}"
+        )
+    if isinstance(value, list | tuple):
+        return "[" + ", ".join(_flow(v) for v in value) + "]"
+    raise EggError(f"cannot write {type(value).__name__} to YAML", field="yaml")
 
 
 def write_yaml(path: Path, data: Any) -> int:
@@ -77,7 +108,7 @@ def write_yaml(path: Path, data: Any) -> int:
 
 def write_png(path: Path, image_bgr: npt.NDArray[np.uint8]) -> int:
     """Write a BGR image as PNG atomically."""
-    ok, encoded = cv2.imencode(".png", image_bgr, [cv2.IMWRITE_PNG_COMPRESSION, 3])
+    ok, encoded = cv2.imencode(".png", image_bgr, [cv2.IMWRITE_PNG_COMPRESSION, 1])
     if not ok:
         raise EggError("PNG encoding failed", file=path)
     return write_bytes(path, encoded.tobytes())

@@ -95,6 +95,8 @@ class Renderer:
         )
         self._u = (u - np.float32(camera.cx)) / np.float32(camera.fx)
         self._v = (v - np.float32(camera.cy)) / np.float32(camera.fy)
+        # A rotation keeps lengths, so each pixel's ray length is fixed by the intrinsics.
+        self._inverse_length = (1.0 / np.sqrt(self._u**2 + self._v**2 + 1.0)).astype(np.float32)
 
     def render(
         self, room: Room, parts: Sequence[tuple[Part, int]], pose: RobotPose, noise_seed: int
@@ -119,14 +121,11 @@ class Renderer:
             dropout=np.zeros(shape, dtype=np.float32),
         )
         scene.draw_room(state, room)
-        everything = (slice(None), slice(None))
-        for part in room.parts:
-            scene.draw(state, part, ROOM_INSTANCE, everything)
-        for part, instance in parts:
+        for part, instance in [(p, ROOM_INSTANCE) for p in room.parts] + list(parts):
             block = _screen_block(part, origin, rotation, self.camera)
             if block is not None:
                 scene.draw(state, part, instance, block)
-        colour = _shade(state, scene.rays)
+        colour = _shade(state, scene.rays, self._inverse_length)
         depth, in_range = self._sensor_depth(state, noise_seed)
         return Frame(colour, depth, state.instance, state.depth, in_range, scene.rays, origin)
 
@@ -137,18 +136,23 @@ class Renderer:
         rng = np.random.default_rng(noise_seed)
         noise = rng.standard_normal(t.shape, dtype=np.float32)
         noisy = t + noise * np.float32(cam.noise_per_m2) * t * t
-        drop = rng.random(t.shape, dtype=np.float32) < (np.float32(cam.dropout) + state.dropout)
+        chance = rng.random(t.shape, dtype=np.float32)
+        drop = chance < (np.float32(cam.dropout) + state.dropout)
         jump = np.zeros(t.shape, dtype=bool)
         finite = np.where(np.isfinite(t), t, np.float32(1e3))
         jump[:, 1:] |= np.abs(finite[:, 1:] - finite[:, :-1]) > _EDGE_JUMP_M
         jump[1:, :] |= np.abs(finite[1:, :] - finite[:-1, :]) > _EDGE_JUMP_M
-        drop |= jump & (rng.random(t.shape, dtype=np.float32) < np.float32(cam.edge_dropout))
-        depth = np.where(in_range & ~drop, noisy, np.float32(0.0)).astype(np.float32)
+        drop |= jump & (chance > np.float32(1.0 - cam.edge_dropout))
+        depth = (noisy * (in_range & ~drop)).astype(np.float32)
         return depth, in_range
 
 
 def _screen_block(part: Part, origin: F64, rotation: F64, camera: CameraSpec) -> Block | None:
-    """Return the pixel rectangle covering the projection of the part's bounding box, or None."""
+    """Return the pixel rectangle covering the projection of the part's bounding box, or None.
+
+    A box whose corners all lie beyond one side plane of the view frustum is not drawn at all; one
+    that straddles the camera plane is tested on the whole image.
+    """
     shape = part.shape
     if isinstance(shape, Box):
         lo, hi = shape.lo, shape.hi
@@ -159,8 +163,15 @@ def _screen_block(part: Part, origin: F64, rotation: F64, camera: CameraSpec) ->
         [[a, b, c] for a in (lo[0], hi[0]) for b in (lo[1], hi[1]) for c in (lo[2], hi[2])]
     )
     optical = (corners - origin) @ rotation
-    z = optical[:, 2]
-    if (z <= 0.01).all():
+    x, y, z = optical[:, 0], optical[:, 1], optical[:, 2]
+    outside = (
+        (z <= 0.01).all()
+        or (camera.fx * x + camera.cx * z < 0).all()
+        or ((camera.width - camera.cx) * z - camera.fx * x < 0).all()
+        or (camera.fy * y + camera.cy * z < 0).all()
+        or ((camera.height - camera.cy) * z - camera.fy * y < 0).all()
+    )
+    if outside:
         return None
     if (z <= 0.01).any():
         return (slice(None), slice(None))
@@ -182,37 +193,40 @@ class _Scene:
         self.inverse = inverse
 
     def draw_room(self, state: _Buffers, room: Room) -> None:
-        """Paint walls, floor and ceiling: the exit distance of each ray from the room's box."""
+        """Paint walls, floor and ceiling: the exit distance of each ray from the room's box.
+
+        The camera is inside, so per axis one of the two slab distances is negative and the exit
+        is the larger one (a ray parallel to an axis exits at infinity along it).
+        """
         x0, y0, x1, y1 = room.rect
         lo = np.array([x0, y0, 0.0]) - self.origin
         hi = np.array([x1, y1, room.height]) - self.origin
-        exits = []
         with np.errstate(invalid="ignore"):
-            for axis in range(3):
-                ray, inv = self.rays[axis], self.inverse[axis]
-                t = np.where(ray > 0, np.float32(hi[axis]) * inv, np.float32(lo[axis]) * inv)
-                exits.append(np.where(t > 0, t, _INF))
+            exits = [
+                np.maximum(np.float32(hi[a]) * self.inverse[a], np.float32(lo[a]) * self.inverse[a])
+                for a in range(3)
+            ]
         t = np.minimum(np.minimum(exits[0], exits[1]), exits[2])
         state.depth[...] = t
         on_x = exits[0] == t
-        on_y = ~on_x & (exits[1] == t)
-        on_z = ~on_x & ~on_y
+        on_y = (exits[1] == t) & ~on_x
+        on_z = ~(on_x | on_y)
         rx, ry, rz = self.rays
-        state.normal[0][...] = np.where(on_x, -np.sign(rx), 0)
-        state.normal[1][...] = np.where(on_y, -np.sign(ry), 0)
-        state.normal[2][...] = np.where(on_z, -np.sign(rz), 0)
-        wall = np.array(room.wall_rgb, dtype=np.float32)
-        base = np.where(on_x[..., None], wall * np.float32(0.94), wall)
+        np.multiply(-np.sign(rx), on_x, out=state.normal[0])
+        np.multiply(-np.sign(ry), on_y, out=state.normal[1])
+        np.multiply(-np.sign(rz), on_z, out=state.normal[2])
         floor = on_z & (rz < 0)
-        hx = np.float32(self.origin[0]) + t[floor] * rx[floor]
-        hy = np.float32(self.origin[1]) + t[floor] * ry[floor]
-        tiles = ((np.floor(hx / 0.5) + np.floor(hy / 0.5)) % 2).astype(np.float32)
-        base[floor] = (
-            np.array(room.floor_rgb, np.float32)
-            * (np.float32(0.92) + np.float32(0.08) * tiles)[:, None]
-        )
-        base[on_z & (rz > 0)] = np.array(room.ceiling_rgb, np.float32)
-        state.base[...] = base
+        hx = np.float32(self.origin[0]) + t * rx
+        hy = np.float32(self.origin[1]) + t * ry
+        tiles = (
+            np.floor(hx * np.float32(2.0)).astype(np.int32)
+            + np.floor(hy * np.float32(2.0)).astype(np.int32)
+        ) & 1
+        # Surface codes: 0 wall facing y, 1 wall facing x, 2/3 floor tiles, 4 ceiling.
+        code = on_x.astype(np.int32) + floor * (2 + tiles) + (on_z & ~floor) * 4
+        wall, ground = _bgr(room.wall_rgb), _bgr(room.floor_rgb)
+        palette = np.stack([wall, wall * 0.94, ground * 0.92, ground, _bgr(room.ceiling_rgb)])
+        np.take(palette.astype(np.float32), code, axis=0, out=state.base)
 
     def draw(self, state: _Buffers, part: Part, instance: int, block: Block) -> None:
         """Draw ``part`` on the pixels of ``block`` where it is the nearest surface so far."""
@@ -231,7 +245,7 @@ class _Scene:
         state.instance[block][nearer] = instance
         extra = MATERIAL_DROPOUT.get(part.material, 0.0) + (0.03 if sum(part.rgb) < 150 else 0.0)
         state.dropout[block][nearer] = extra
-        colour = np.array(part.rgb, dtype=np.float32)
+        colour = _bgr(part.rgb)
         base = state.base[block]
         if part.pattern == "plain":
             base[nearer] = colour
@@ -240,7 +254,7 @@ class _Scene:
             [np.float32(self.origin[a]) + hit_t * self.rays[a][block][nearer] for a in range(3)], 1
         )
         accent = _pattern_mask(part, hit)
-        base[nearer] = np.where(accent[:, None], np.array(part.accent, np.float32), colour)
+        base[nearer] = np.where(accent[:, None], _bgr(part.accent), colour)
 
     def _box(self, box: Box, block: Block) -> tuple[F32, _Normals]:
         near_axes, far = [], None
@@ -317,7 +331,12 @@ def _pattern_mask(part: Part, hit: F32) -> BoolArray:
     return (cells % 2) == 1
 
 
-def _shade(state: _Buffers, rays: Planes) -> U8:
+def _bgr(rgb: tuple[int, int, int]) -> F32:
+    """Return an sRGB triple in the BGR channel order the buffers and OpenCV use."""
+    return np.array(rgb[::-1], dtype=np.float32)
+
+
+def _shade(state: _Buffers, rays: Planes, inverse_length: F32) -> U8:
     """Return the BGR image: ambient + diffuse sun + a little light from the camera."""
     nx, ny, nz = state.normal
     rx, ry, rz = rays
@@ -326,8 +345,6 @@ def _shade(state: _Buffers, rays: Planes) -> U8:
         0,
         None,
     )
-    length = np.sqrt(rx * rx + ry * ry + rz * rz)
-    head = np.clip(-(nx * rx + ny * ry + nz * rz) / length, 0, None)
+    head = np.clip(-(nx * rx + ny * ry + nz * rz) * inverse_length, 0, None)
     intensity = np.float32(0.42) + np.float32(0.38) * diffuse + np.float32(0.25) * head
-    rgb = np.clip(state.base * intensity[..., None], 0, 255).astype(np.uint8)
-    return np.ascontiguousarray(rgb[..., ::-1])
+    return np.clip(state.base * intensity[..., None], 0, 255).astype(np.uint8)

@@ -102,7 +102,7 @@ class RobotPlanner:
         candidates: Iterable[RobotPose],
         score: Callable[[RobotPose], float] | None = None,
         perfect: float = math.inf,
-        limit: int = 12,
+        limit: int = 16,
     ) -> RobotPose:
         """Return the first candidate, or the best-scoring of the first ``limit`` (ties: earlier).
 
