@@ -10,7 +10,7 @@ from typer.testing import CliRunner
 
 import eggraph
 from eggraph.cli import app
-from eggraph.eval import runner as eval_runner
+from eggraph.reason import registry
 
 from .scene import tiny_scene
 from .test_eval_runner import REASONER
@@ -25,7 +25,7 @@ What did the person use while working?|node|['laptop_0', 'red_mug_0']
 @pytest.fixture
 def setup(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> tuple[Path, Path]:
     """A saved graph, a QA CSV, and the test reasoner registered as ``table``."""
-    monkeypatch.setitem(eval_runner.REASONERS, "table", lambda: REASONER)
+    monkeypatch.setitem(registry.REASONERS, "table", lambda graph: REASONER)
     graph = tmp_path / "graph.json"
     eggraph.save(tiny_scene(), graph)
     qa = tmp_path / "qa.csv"

@@ -19,10 +19,11 @@ from eggraph.eval.report import (
     summarize_evaluation,
     write_reports,
 )
-from eggraph.eval.runner import Evaluation, Reasoner, evaluate
+from eggraph.eval.runner import Evaluation, evaluate
 from eggraph.graph import View
 from eggraph.prune import Selection
 from eggraph.reason.base import Answer, Modality
+from eggraph.reason.registry import Reasoner
 
 from .scene import TablePlanner, at, tiny_scene
 from .test_eval_runner import REASONER, RECORDS
@@ -74,7 +75,9 @@ class Flaky:
 
 def test_summaries_average_metrics_over_trials_and_report_their_spread() -> None:
     record = QARecord(0, "Where?", Modality.TEXT, "office")
-    reasoner = Reasoner("flaky", TablePlanner(default=Selection(events=frozenset({11}))), Flaky())
+    reasoner = Reasoner(
+        TablePlanner(default=Selection(events=frozenset({11}))), Flaky(), name="flaky"
+    )
     evaluation = evaluate(tiny_scene(), [record], reasoner, strategies=["egg"], trials=2)
     (summary,) = summarize_evaluation(evaluation)
     assert summary.metrics["A_all"] == 0.5
@@ -215,7 +218,7 @@ class Metered:
 def test_prompt_tokens_an_llm_reports_are_summarized_beside_the_counted_ones() -> None:
     record = QARecord(0, "Where?", Modality.TEXT, "office")
     reasoner = Reasoner(
-        "metered", TablePlanner(default=Selection(events=frozenset({11}))), Metered()
+        TablePlanner(default=Selection(events=frozenset({11}))), Metered(), name="metered"
     )
     evaluation = evaluate(tiny_scene(), [record], reasoner, strategies=["egg", "caption-memory"])
     egg, captions = summarize_evaluation(evaluation)

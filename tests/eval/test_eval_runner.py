@@ -8,12 +8,13 @@ import pytest
 
 from eggraph.errors import EggError
 from eggraph.eval.qa import QARecord
-from eggraph.eval.runner import Evaluation, QuestionResult, Reasoner, evaluate
+from eggraph.eval.runner import Evaluation, QuestionResult, evaluate
 from eggraph.eval.tokens import count_tokens, json_text
 from eggraph.formats.reference import view_to_reference_dict
 from eggraph.graph import View
 from eggraph.prune import Selection, TimeWindow
 from eggraph.reason.base import Answer, Modality
+from eggraph.reason.registry import Reasoner
 
 from .scene import RoleAnswerer, TableAnswerer, TablePlanner, at, tiny_scene
 
@@ -90,7 +91,7 @@ class Routed:
         return TABLE.answer(question, modality, view, now)
 
 
-REASONER = Reasoner("table", PLANNER, Routed())
+REASONER = Reasoner(PLANNER, Routed(), name="table")
 
 
 def _run(*strategies: str, trials: int = 1) -> Evaluation:

@@ -7,9 +7,9 @@ from typing import Any
 
 import pytest
 
-from eggraph.eval import metrics, runner
+from eggraph.eval import metrics
 from eggraph.perception import captioning
-from eggraph.reason import memory
+from eggraph.reason import memory, registry
 from eggraph.reason.base import Modality
 from eggraph.reason.llm import (
     AgentAnswerer,
@@ -29,8 +29,7 @@ from tests.llm.scene import coffee_scene
 def _restore_registries() -> Iterator[None]:
     """Leave the process-wide registries as other tests expect them."""
     tables: list[dict[str, Any]] = [
-        memory.REASONERS,
-        runner.REASONERS,
+        registry.REASONERS,
         metrics.JUDGES,
         captioning._REGISTRY,
     ]
@@ -81,9 +80,9 @@ def test_every_registry_gets_its_llm_entry() -> None:
     assert isinstance(agent.answerer, AgentAnswerer)
     assert not isinstance(agent.planner, LLMPlanner)  # the offline planner prunes first
     for name in ("llm", "agent"):
-        made = runner.get_reasoner(name)
+        made = registry.get_reasoner(name, coffee_scene())
         assert made.name == name
-    assert isinstance(runner.get_reasoner("llm").planner, LLMPlanner)
+    assert isinstance(registry.get_reasoner("llm", coffee_scene()).planner, LLMPlanner)
     judge = metrics.get_judge("llm")
     assert isinstance(judge, LLMJudge)
     assert judge.client.model == "judge-model"

@@ -30,7 +30,9 @@ def register(app: typer.Typer) -> None:
             help="Strategy to run, repeatable: egg, egg-no-edges, egg-full, spatial-only, "
             "event-only, caption-memory (default: all).",
         ),
-        reasoner: str = typer.Option("offline", "--reasoner", help="Reasoner: offline | llm."),
+        reasoner: str = typer.Option(
+            "offline", "--reasoner", help="Reasoner: offline | llm | agent."
+        ),
         judge: str = typer.Option("lexical", "--judge", help="S^text judge."),
         trials: int = typer.Option(1, "--trials", min=1, help="Repetitions of every question."),
         now: str | None = typer.Option(
@@ -56,10 +58,12 @@ def register(app: typer.Typer) -> None:
         from eggraph.eval.metrics import JUDGES, get_judge
         from eggraph.eval.qa import activity_spans, load_qa
         from eggraph.eval.report import print_summary, write_reports
-        from eggraph.eval.runner import DEFAULT_STRATEGIES, REASONERS, evaluate, get_reasoner
+        from eggraph.eval.runner import DEFAULT_STRATEGIES, evaluate
         from eggraph.eval.strategies import get_strategy
 
         console = Console()
+        from eggraph.reason.registry import REASONERS, get_reasoner
+
         if reasoner not in REASONERS or judge not in JUDGES:
             from eggraph.reason.llm.plugins import LLMSettings, register
 
@@ -73,7 +77,7 @@ def register(app: typer.Typer) -> None:
             spans = activity_spans(truth) if truth is not None else None
             graph = _graph_of(source, timezone)
             asked_at = coerce_time(now, graph.timezone, field="--now") if now else None
-            brain = get_reasoner(reasoner)
+            brain = get_reasoner(reasoner, graph)
             total = len(chosen) * trials * len(records)
             with Progress(console=console, transient=True) as progress:
                 task = progress.add_task("answering", total=total)

@@ -25,12 +25,9 @@ from eggraph.eval.report import (
 )
 from eggraph.eval.runner import (
     DEFAULT_STRATEGIES,
-    REASONERS,
     Evaluation,
     QuestionResult,
-    Reasoner,
     evaluate,
-    get_reasoner,
 )
 from eggraph.eval.strategies import (
     STRATEGIES,
@@ -45,7 +42,6 @@ __all__ = [
     "DEFAULT_STRATEGIES",
     "JUDGES",
     "METRICS",
-    "REASONERS",
     "STRATEGIES",
     "BinaryCounts",
     "Evaluation",
@@ -53,7 +49,6 @@ __all__ = [
     "LexicalJudge",
     "QARecord",
     "QuestionResult",
-    "Reasoner",
     "Retrieval",
     "Scored",
     "ScoredRow",
@@ -66,7 +61,6 @@ __all__ = [
     "evaluate",
     "evidence_nodes",
     "get_judge",
-    "get_reasoner",
     "get_strategy",
     "load_qa",
     "node_f1",

@@ -31,42 +31,11 @@ from eggraph.eval.strategies import STRATEGIES, Strategy, get_strategy
 from eggraph.eval.tokens import compression, count_tokens, json_text
 from eggraph.formats.reference import view_to_reference_dict
 from eggraph.graph import EventGroundingGraph
-from eggraph.prune import Planner
-from eggraph.reason.base import Answerer, Modality
+from eggraph.reason.base import Modality
+from eggraph.reason.registry import Reasoner
 
 DEFAULT_STRATEGIES: tuple[str, ...] = tuple(STRATEGIES)
 """Every registered strategy: Table II's rows (EGG and its ablations), then Table I's baselines."""
-
-
-@dataclass(frozen=True)
-class Reasoner:
-    """A planner (selects I_Q) and an answerer (answers over G_Q) under one name (§V-B)."""
-
-    name: str
-    planner: Planner
-    answerer: Answerer
-
-
-def _offline() -> Reasoner:
-    """The offline reasoner: planner and answerer sharing one engine (one reading per question)."""
-    from eggraph.reason.offline import OfflineAnswerer, OfflineEngine, OfflinePlanner
-
-    engine = OfflineEngine()
-    return Reasoner("offline", OfflinePlanner(engine), OfflineAnswerer(engine))
-
-
-REASONERS: dict[str, Callable[[], Reasoner]] = {"offline": _offline}
-"""Reasoner factories by name, for ``--reasoner``; ``eggraph.reason.llm.plugins`` adds ``llm`` and
-``agent``."""
-
-
-def get_reasoner(name: str) -> Reasoner:
-    """Return the reasoner called ``name``; raise ``EggError`` listing the known ones."""
-    factory = REASONERS.get(name)
-    if factory is None:
-        known = ", ".join(REASONERS)
-        raise EggError(f"unknown reasoner {name!r}; expected one of {known}", field="--reasoner")
-    return factory()
 
 
 @dataclass(frozen=True)

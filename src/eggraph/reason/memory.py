@@ -12,51 +12,19 @@ from __future__ import annotations
 
 import logging
 from collections.abc import Callable
-from dataclasses import dataclass
 from datetime import datetime
 from time import time_ns
 
 from eggraph.clock import coerce_time
-from eggraph.errors import EggError, ReasonerError
+from eggraph.errors import EggError
 from eggraph.graph import EventGroundingGraph
 from eggraph.prune import Planner, StagedOptions, StagedResult, plan_and_prune
 from eggraph.reason.base import Answer, Answerer, Modality
+from eggraph.reason.registry import REASONERS, Reasoner, get_reasoner, register_reasoner
 
 log = logging.getLogger(__name__)
 
-
-@dataclass(frozen=True)
-class Reasoner:
-    """A planner and an answerer that work together (they may share state, e.g. a cache)."""
-
-    planner: Planner
-    answerer: Answerer
-    modality_detector: Callable[[str], Modality] | None = None
-
-
-ReasonerFactory = Callable[[EventGroundingGraph], Reasoner]
-REASONERS: dict[str, ReasonerFactory] = {}
-"""Reasoner factories by name; ``register_reasoner`` adds one."""
-
-
-def register_reasoner(name: str, factory: ReasonerFactory) -> None:
-    """Make ``factory`` available as ``Memory(graph, reasoner=name)`` (replaces a same name)."""
-    REASONERS[name] = factory
-
-
-def _offline(graph: EventGroundingGraph) -> Reasoner:
-    from eggraph.reason.offline import (
-        OfflineAnswerer,
-        OfflineEngine,
-        OfflinePlanner,
-        detect_modality,
-    )
-
-    engine = OfflineEngine()
-    return Reasoner(OfflinePlanner(engine), OfflineAnswerer(engine), detect_modality)
-
-
-register_reasoner("offline", _offline)
+__all__ = ["REASONERS", "Memory", "Reasoner", "register_reasoner"]
 
 
 class Memory:
@@ -83,13 +51,7 @@ class Memory:
         answerer: Answerer | None = None,
         options: StagedOptions | None = None,
     ) -> None:
-        factory = REASONERS.get(reasoner)
-        if factory is None:
-            names = ", ".join(sorted(REASONERS))
-            raise ReasonerError(
-                f"unknown reasoner {reasoner!r}; expected one of {names}", field="reasoner"
-            )
-        base = factory(graph)
+        base = get_reasoner(reasoner, graph)
         self.graph = graph
         self.reasoner = reasoner
         self.planner: Planner = planner or base.planner

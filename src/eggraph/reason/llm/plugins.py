@@ -104,25 +104,18 @@ PAIRS: dict[str, Pair] = {"llm": llm_pair, "agent": agent_pair}
 
 
 def register_reasoners(settings: LLMSettings | None = None) -> None:
-    """Register ``llm`` and ``agent`` with ``Memory`` and with the evaluation runner."""
-    from eggraph.eval import runner
-    from eggraph.reason import memory
+    """Register ``llm`` and ``agent`` in the one reasoner registry (``Memory``, ask, eval, demo)."""
+    from eggraph.reason import registry
 
     chosen = settings or LLMSettings()
     for name, pair in PAIRS.items():
 
-        def for_memory(graph: EventGroundingGraph, pair: Pair = pair) -> memory.Reasoner:
-            offline = memory.REASONERS["offline"](graph)
+        def factory(graph: EventGroundingGraph, pair: Pair = pair) -> registry.Reasoner:
+            offline = registry.get_reasoner("offline", graph)
             planner, answerer = pair(chosen, offline.planner, offline.answerer)
-            return memory.Reasoner(planner, answerer, offline.modality_detector)
+            return registry.Reasoner(planner, answerer, offline.modality_detector)
 
-        def for_eval(name: str = name, pair: Pair = pair) -> runner.Reasoner:
-            offline = runner.get_reasoner("offline")
-            planner, answerer = pair(chosen, offline.planner, offline.answerer)
-            return runner.Reasoner(name, planner, answerer)
-
-        memory.register_reasoner(name, for_memory)
-        runner.REASONERS[name] = for_eval
+        registry.register_reasoner(name, factory)
 
 
 def register_judge(settings: LLMSettings | None = None) -> None:
