@@ -28,12 +28,17 @@ def register(app: typer.Typer) -> None:
             help="When the question is asked: 'YYYY-MM-DD HH:MM:SS' in the scene timezone "
             "(default: the graph's last observation).",
         ),
-        reasoner: str = typer.Option("offline", "--reasoner", help="Registered reasoner name."),
+        reasoner: str = typer.Option("offline", "--reasoner", help="offline | llm | agent."),
+        model: str | None = typer.Option(None, "--model", help="LLM model (llm, agent)."),
+        base_url: str | None = typer.Option(
+            None, "--base-url", help="OpenAI-compatible endpoint, e.g. http://localhost:11434/v1."
+        ),
+        no_cache: bool = typer.Option(False, "--no-cache", help="Send every LLM request anew."),
         timezone: str = typer.Option("UTC", help="Timezone of a reference file's wall times."),
         as_json: bool = typer.Option(False, "--json", help="Print the whole answer as JSON."),
     ) -> None:
         """Answer QUESTION from GRAPH_FILE: the value, then its explanation and evidence ids."""
-        from eggraph.cli.common import fail_on_egg_error
+        from eggraph.cli.common import configure_llm, fail_on_egg_error
         from eggraph.formats import load
         from eggraph.reason.base import Modality
         from eggraph.reason.memory import Memory
@@ -45,6 +50,7 @@ def register(app: typer.Typer) -> None:
                 from eggraph.clock import parse_wall
 
                 parse_wall(now, graph.timezone, field="--now")
+            configure_llm(reasoner, model=model, base_url=base_url, no_cache=no_cache)
             memory = Memory(graph, reasoner=reasoner)
         answer = memory.ask(question, modality=wanted, now=now)
         if as_json:

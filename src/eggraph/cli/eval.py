@@ -53,22 +53,19 @@ def register(app: typer.Typer) -> None:
         from rich.console import Console
         from rich.progress import Progress
 
-        from eggraph.cli.common import fail_on_egg_error
+        from eggraph.cli.common import configure_llm, fail_on_egg_error
         from eggraph.clock import coerce_time
-        from eggraph.eval.metrics import JUDGES, get_judge
+        from eggraph.eval.metrics import get_judge
         from eggraph.eval.qa import activity_spans, load_qa
         from eggraph.eval.report import print_summary, write_reports
         from eggraph.eval.runner import DEFAULT_STRATEGIES, evaluate
         from eggraph.eval.strategies import get_strategy
 
         console = Console()
-        from eggraph.reason.registry import REASONERS, get_reasoner
+        from eggraph.reason.registry import get_reasoner
 
-        if reasoner not in REASONERS or judge not in JUDGES:
-            from eggraph.reason.llm.plugins import LLMSettings, register
-
-            register(LLMSettings(model=model, base_url=base_url, no_cache=no_cache))
         with fail_on_egg_error():
+            configure_llm(reasoner, model=model, base_url=base_url, no_cache=no_cache, judge=judge)
             chosen = [get_strategy(name) for name in (strategy or DEFAULT_STRATEGIES)]
             text_judge = get_judge(judge)
             qa_file = qa if qa is not None else _default_qa(source)
