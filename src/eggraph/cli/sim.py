@@ -114,7 +114,7 @@ def _check(root: Path) -> int:
     table.add_column("value", justify="right")
     table.add_row("events / masks back-projected", f"{report.events} / {report.masks}")
     table.add_row("masks skipped (no surface or no depth)", f"{report.skipped}")
-    table.add_row("median error vs visible surface", f"{report.median_m * 100:.2f} cm")
+    table.add_row("median error vs rendered surface points", f"{report.median_m * 100:.2f} cm")
     table.add_row("95th percentile", f"{report.p95_m * 100:.2f} cm")
     table.add_row("max", f"{report.max_m * 100:.2f} cm")
     table.add_row("median distance to object centre", f"{report.centre_median_m * 100:.2f} cm")

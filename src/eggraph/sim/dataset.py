@@ -48,6 +48,7 @@ from __future__ import annotations
 
 import multiprocessing
 import shutil
+import threading
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -213,11 +214,13 @@ def _alongside(background: list[Callable[[], int]], foreground: Callable[[], T])
     ``foreground`` runs here, where POSIX fork exists; otherwise one after the other.
 
     Long ``--no-render`` histories spend longer writing the observation records and the truth
-    log than simulating them, so a 2-core machine writes them at the same time. The bytes
-    written do not depend on which way it ran. Returns the background byte total and the
+    log than simulating them, so a 2-core machine writes them at the same time. Only a
+    single-threaded process forks (forking one with threads can deadlock). The bytes written do
+    not depend on which way it ran. Returns the background byte total and the
     foreground's result.
     """
-    if "fork" not in multiprocessing.get_all_start_methods() or len(background) == 1:
+    forkable = "fork" in multiprocessing.get_all_start_methods() and threading.active_count() == 1
+    if not forkable or len(background) == 1:
         return sum(job() for job in background), foreground()
     context = multiprocessing.get_context("fork")
     results = context.SimpleQueue()

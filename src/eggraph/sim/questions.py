@@ -667,17 +667,28 @@ def _first_seen_doing(index: _Index, dice: Dice) -> Question | None:
 
 def _last_time_doing(index: _Index, dice: Dice) -> Question | None:
     kind = dice.pick(sorted(k for k in index.by_kind if k in INFINITIVES))
-    truth = index.by_kind[kind][-1]
+    seen_variant = dice.chance(0.4)
+    truth = _last(index.by_kind[kind], observed=seen_variant)
     belief = _last(index.by_kind[kind], observed=True)
+    if truth is None:
+        return None
     infinitive = dice.pick(INFINITIVES[kind])
     gerund = dice.pick(phrasing.KINDS[kind].gerunds)
-    text = dice.pick(
-        (
-            f"When did the person last {infinitive}?",
-            f"When was the last time the person was {gerund}?",
-            f"What time did the person most recently {infinitive}?",
+    if seen_variant:
+        text = dice.pick(
+            (
+                f"When was the person last seen {gerund}?",
+                f"When did the robot last see the person {gerund}?",
+            )
         )
-    )
+    else:
+        text = dice.pick(
+            (
+                f"When did the person last {infinitive}?",
+                f"When was the last time the person was {gerund}?",
+                f"What time did the person most recently {infinitive}?",
+            )
+        )
     return Question(
         text,
         "time_point",

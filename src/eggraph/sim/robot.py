@@ -1,7 +1,9 @@
 """Where the robot stands to watch an activity, and how its camera moves during the event.
 
-The robot parks 1.4–3 m from the activity, off the person's back, inside the room and clear of the
-furniture that stands on the floor, and points its camera at the middle of what happens. During
+The robot parks 1.4–3 m from the activity, beside the person rather than behind them, inside the
+room and clear of the furniture that stands on the floor, and points its camera at the middle of
+what happens; with frames to render it tries several such places and keeps the one whose first
+and last views show the involved objects and the person best. During
 an event it holds still except for small turns of the base (a few tenths of a degree per frame).
 """
 
@@ -19,8 +21,11 @@ from eggraph.sim.world import Box, Rect, World
 Vec3 = tuple[float, float, float]
 
 ROBOT_RADIUS_M = 0.3
+#: Directions around the activity, relative to where the person stands: beside the person first
+#: (neither looking past their back nor into their face), then further round.
 _OFFSETS_RAD = tuple(
-    math.radians(d) for d in (55, -55, 80, -80, 35, -35, 110, -110, 0, 145, -145, 180)
+    math.radians(d)
+    for d in (90, -90, 70, -70, 110, -110, 130, -130, 50, -50, 155, -155, 180, 30, -30)
 )
 _RADII_M = (2.1, 2.6, 1.7, 3.0, 1.4)
 
