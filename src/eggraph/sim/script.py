@@ -852,12 +852,3 @@ def _words(scene: _Scene, plan: _Plan, dice: Dice) -> tuple[str, str]:
     plural = len(by_role.get("item", [])) > 1
     text = phrasing.caption(plan.kind, slots, plan.room, dice, plural)
     return text, phrasing.summary(plan.kind, canon, plan.room)
-
-
-def day_bounds(start_date: date, timezone: str, day: int) -> tuple[int, int]:
-    """Return [midnight, next midnight) of simulated ``day`` in ns (local days of ``timezone``)."""
-    tz = zone(timezone)
-    today = start_date + timedelta(days=day)
-    begin = from_datetime(datetime.combine(today, time(0, 0), tzinfo=tz))
-    end = from_datetime(datetime.combine(today + timedelta(days=1), time(0, 0), tzinfo=tz))
-    return begin, end
