@@ -3,10 +3,17 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import typer
 
 from eggraph.graph import EventGroundingGraph
+
+if TYPE_CHECKING:
+    from rich.console import Console
+
+    from eggraph.eval.qa import QARecord
+    from eggraph.eval.report import StrategySummary
 
 
 def register(app: typer.Typer) -> None:
@@ -51,52 +58,85 @@ def register(app: typer.Typer) -> None:
     ) -> None:
         """Evaluate strategies on a QA set: per-question JSONL, summary, plots, failure analysis."""
         from rich.console import Console
-        from rich.progress import Progress
 
         from eggraph.cli.common import configure_llm, fail_on_egg_error
         from eggraph.clock import coerce_time
-        from eggraph.eval.metrics import get_judge
-        from eggraph.eval.qa import activity_spans, load_qa
-        from eggraph.eval.report import print_summary, write_reports
-        from eggraph.eval.runner import DEFAULT_STRATEGIES, evaluate
-        from eggraph.eval.strategies import get_strategy
+        from eggraph.eval.qa import load_qa
 
         console = Console()
-        from eggraph.reason.registry import get_reasoner
-
         with fail_on_egg_error():
             configure_llm(reasoner, model=model, base_url=base_url, no_cache=no_cache, judge=judge)
-            chosen = [get_strategy(name) for name in (strategy or DEFAULT_STRATEGIES)]
-            text_judge = get_judge(judge)
             qa_file = qa if qa is not None else _default_qa(source)
             records = load_qa(qa_file)
-            truth = _truth_of(source, qa_file)
-            spans = activity_spans(truth) if truth is not None else None
             graph = _graph_of(source, timezone)
             asked_at = coerce_time(now, graph.timezone, field="--now") if now else None
-            brain = get_reasoner(reasoner, graph)
-            total = len(chosen) * trials * len(records)
-            with Progress(console=console, transient=True) as progress:
-                task = progress.add_task("answering", total=total)
-                evaluation = evaluate(
-                    graph,
-                    records,
-                    brain,
-                    strategies=chosen,
-                    trials=trials,
-                    now=asked_at,
-                    judge=text_judge,
-                    header={
-                        "source": str(source),
-                        "qa": str(qa_file),
-                        "truth": str(truth) if truth is not None else None,
-                    },
-                    activity_spans=spans,
-                    on_question=lambda: progress.advance(task),
-                )
-            summaries = write_reports(evaluation, out)
-        print_summary(summaries, console)
-        console.print(f"wrote {out}/: questions.jsonl, summary.md/.csv/.json, failures.md, *.png")
+            evaluate_and_report(
+                graph,
+                records,
+                qa_file,
+                source=source,
+                strategies=strategy,
+                reasoner=reasoner,
+                judge=judge,
+                trials=trials,
+                now=asked_at,
+                out=out,
+                console=console,
+            )
+
+
+def evaluate_and_report(
+    graph: EventGroundingGraph,
+    records: list[QARecord],
+    qa_file: Path,
+    *,
+    source: Path,
+    strategies: list[str] | None,
+    reasoner: str,
+    judge: str,
+    trials: int,
+    now: int | None,
+    out: Path,
+    console: Console,
+) -> list[StrategySummary]:
+    """Answer ``records`` (read from ``qa_file``) over ``graph`` by each strategy; write, print reports."""
+    from rich.progress import Progress
+
+    from eggraph.eval.metrics import get_judge
+    from eggraph.eval.qa import activity_spans
+    from eggraph.eval.report import print_summary, write_reports
+    from eggraph.eval.runner import DEFAULT_STRATEGIES, evaluate
+    from eggraph.eval.strategies import get_strategy
+    from eggraph.reason.registry import get_reasoner
+
+    chosen = [get_strategy(name) for name in (strategies or DEFAULT_STRATEGIES)]
+    text_judge = get_judge(judge)
+    truth = _truth_of(source, qa_file)
+    spans = activity_spans(truth) if truth is not None else None
+    brain = get_reasoner(reasoner, graph)
+    total = len(chosen) * trials * len(records)
+    with Progress(console=console, transient=True) as progress:
+        task = progress.add_task("answering", total=total)
+        evaluation = evaluate(
+            graph,
+            records,
+            brain,
+            strategies=chosen,
+            trials=trials,
+            now=now,
+            judge=text_judge,
+            header={
+                "source": str(source),
+                "qa": str(qa_file),
+                "truth": str(truth) if truth is not None else None,
+            },
+            activity_spans=spans,
+            on_question=lambda: progress.advance(task),
+        )
+    summaries = write_reports(evaluation, out)
+    print_summary(summaries, console)
+    console.print(f"wrote {out}/: questions.jsonl, summary.md/.csv/.json, failures.md, *.png")
+    return summaries
 
 
 def _default_qa(source: Path) -> Path:
