@@ -36,5 +36,5 @@ def test_demo_refuses_to_delete_a_folder_that_is_not_a_simulated_dataset(tmp_pat
     (precious / "thesis.tex").write_text("years of work")
     result = CliRunner().invoke(app, ["demo", "-o", str(tmp_path / "demo")])
     assert result.exit_code == 2
-    assert "not a simulated dataset" in result.output
+    assert "holds no simulated dataset" in result.output
     assert (precious / "thesis.tex").read_text() == "years of work"
