@@ -136,9 +136,7 @@ def main() -> None:
         if truth.exists():
             for reid, report in reports.items():
                 score = score_build(report, truth)
-                portable = [
-                    e for c, errs in score.errors_by_class.items() for e in errs if c in PORTABLE
-                ]
+                portable = score.portable_errors
                 console.print(
                     f"--reid {reid}: position error median {score.percentile(50) * 100:.1f} cm, "
                     f"p95 {score.percentile(95) * 100:.1f} cm over {len(score.errors)} samples "
@@ -146,21 +144,6 @@ def main() -> None:
                     f"p95 {np.percentile(portable, 95) * 100:.1f} cm); re-id pairwise "
                     f"P {score.precision:.3f} R {score.recall:.3f} F1 {score.f1:.3f}"
                 )
-
-
-PORTABLE = {
-    "mug",
-    "paper_cup",
-    "water_bottle",
-    "phone",
-    "laptop",
-    "kettle",
-    "dish_brush",
-    "watering_can",
-    "book",
-    "lunch_box",
-}
-"""The simulator's portable classes (the ones people move), for a separate error line."""
 
 
 if __name__ == "__main__":

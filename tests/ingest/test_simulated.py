@@ -19,19 +19,6 @@ from eggraph.ingest.scoring import score_build
 
 sim = pytest.importorskip("eggraph.sim")
 
-PORTABLE = {
-    "mug",
-    "paper_cup",
-    "water_bottle",
-    "phone",
-    "laptop",
-    "kettle",
-    "dish_brush",
-    "watering_can",
-    "book",
-    "lunch_box",
-}
-
 
 @pytest.fixture(scope="module")
 def rendered(tmp_path_factory: pytest.TempPathFactory) -> Path:
@@ -59,7 +46,7 @@ def test_every_simulated_event_is_built_with_positions_near_the_truth(rendered: 
     assert report.graph.timezone == truth.timezone
     assert {r.name for r in report.graph.rooms.values()} <= set(truth.rooms)
     score = score_build(report, rendered)
-    portable = [e for c, errs in score.errors_by_class.items() if c in PORTABLE for e in errs]
+    portable = score.portable_errors
     assert len(score.errors) >= 3 * len(observed)
     assert score.percentile(50) <= 0.035  # all objects, furniture included, at 160×120
     assert np.median(portable) <= 0.035

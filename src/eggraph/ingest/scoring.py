@@ -30,7 +30,8 @@ from eggraph.ingest.report import BuildReport
 class BuildScore:
     """Position errors (m) of every recovered sample with a true counterpart, and re-id scores.
 
-    ``errors_by_class`` maps object class → errors. ``precision``/``recall``/``f1`` are pairwise
+    ``errors_by_class`` maps object class → errors; ``portable_errors`` are those of the objects
+    the truth log marks portable (the ones people move, not furniture). ``precision``/``recall``/``f1`` are pairwise
     over the sightings matched to the truth log; ``unmatched`` counts sightings it does not know.
     ``incomparable`` counts samples the truth has no position for: the truth log gives positions
     at the event's first and last frame, and an object first (or last) masked in another frame —
@@ -39,6 +40,7 @@ class BuildScore:
 
     errors: tuple[float, ...]
     errors_by_class: dict[str, tuple[float, ...]]
+    portable_errors: tuple[float, ...]
     precision: float
     recall: float
     unmatched: int
@@ -68,6 +70,7 @@ def score_build(report: BuildReport, truth_path: str | Path) -> BuildScore:
         truth = json.loads(path.read_text(encoding="utf-8"))
         expected: dict[tuple[str, str], tuple[Vec3 | None, Vec3 | None]] = {}
         classes: dict[str, str] = {n: o["object_class"] for n, o in truth["objects"].items()}
+        portable = {n for n, o in truth["objects"].items() if o.get("portable")}
         for activity in truth["activities"]:
             observation = activity.get("observation")
             if not observation:
@@ -89,6 +92,7 @@ def score_build(report: BuildReport, truth_path: str | Path) -> BuildScore:
 
     errors: list[float] = []
     by_class: dict[str, list[float]] = {}
+    portable_errors: list[float] = []
     pairs: list[tuple[str, int]] = []
     unmatched = incomparable = 0
     for s in report.sightings:
@@ -107,10 +111,13 @@ def score_build(report: BuildReport, truth_path: str | Path) -> BuildScore:
             error = math.dist(history.get(t, measured), real)
             errors.append(error)
             by_class.setdefault(classes.get(s.label, "?"), []).append(error)
+            if s.label in portable:
+                portable_errors.append(error)
     precision, recall = _pairwise(pairs)
     return BuildScore(
         tuple(errors),
         {k: tuple(v) for k, v in by_class.items()},
+        tuple(portable_errors),
         precision,
         recall,
         unmatched,
