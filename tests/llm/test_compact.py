@@ -76,9 +76,9 @@ def read_compact(text: str) -> dict[str, Any]:
                 d, samples = group.split(": ", 1)
                 for sample in samples.split(", "):
                     t, *xyz = sample.split()
-                    facts["objects"][last]["pos"].append(
-                        (parse_wall(f"{d} {t}", TZ), tuple(float(v) for v in xyz))
-                    )
+                    history = facts["objects"][last]["pos"]
+                    where = history[-1][1] if xyz == ["="] else tuple(float(v) for v in xyz)
+                    history.append((parse_wall(f"{d} {t}", TZ), where))
         elif kind == "obs":
             start = facts["events"][last]["start"]
             rows = []
@@ -217,4 +217,19 @@ def test_numbers_are_written_shortest_at_millimetres() -> None:
         "2.123",
         "-3",
         "10",
+    ]
+
+
+def test_a_repeated_position_is_one_mark_and_keeps_its_time() -> None:
+    graph = EventGroundingGraph(TZ)
+    desk = graph.add_object("white_desk_0", "desk", "A white desk.")
+    for minute, xyz in ((0, (1.0, 2.0, 0.4)), (5, (1.0, 2.0, 0.4)), (9, (1.5, 2.0, 0.4))):
+        desk.add_position(at("2025-07-21 10:00:00") + minute * 60 * NS_PER_S, xyz)
+    text = view_to_compact(View.of_graph(graph))
+    assert "  pos: 2025-07-21: 10:00:00 1 2 0.4, 10:05:00 =, 10:09:00 1.5 2 0.4" in text
+    facts = read_compact(text)
+    assert [xyz for _, xyz in facts["objects"][desk.id]["pos"]] == [
+        (1.0, 2.0, 0.4),
+        (1.0, 2.0, 0.4),
+        (1.5, 2.0, 0.4),
     ]

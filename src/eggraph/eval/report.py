@@ -150,6 +150,7 @@ class StrategySummary:
     cannot answer by construction. ``metrics`` are the trial means of each trial's metrics and
     ``spread`` their sample standard deviation (None with one trial); sizes and latency are
     per-question means over all trials — ``tokens`` as counted here (question + JSON shown),
+    ``compact_tokens`` with the compact prompt text instead of the JSON (None without a graph),
     ``reported_tokens`` the prompt tokens an LLM reasoner reported for all its calls (None
     offline); ``failures`` counts the failed answerable questions by class over all trials.
     """
@@ -162,6 +163,7 @@ class StrategySummary:
     metrics: dict[str, float | None]
     spread: dict[str, float | None]
     tokens: float
+    compact_tokens: float | None
     reported_tokens: float | None
     context_chars: float
     compression: float
@@ -186,6 +188,7 @@ def summarize_evaluation(evaluation: Evaluation) -> list[StrategySummary]:
             kind: sum(r.failure == kind for r in mine if r.answerable) for kind in FAILURE_KINDS
         }
         reported = [r.usage["prompt_tokens"] for r in mine if "prompt_tokens" in r.usage]
+        compact = [r.compact_tokens for r in mine if r.compact_tokens is not None]
         summaries.append(
             StrategySummary(
                 strategy=name,
@@ -196,6 +199,7 @@ def summarize_evaluation(evaluation: Evaluation) -> list[StrategySummary]:
                 metrics=metrics,
                 spread=spread,
                 tokens=_mean([r.tokens for r in mine]),
+                compact_tokens=_mean(compact) if compact else None,
                 reported_tokens=_mean(reported) if reported else None,
                 context_chars=_mean([r.context_chars for r in mine]),
                 compression=_mean([r.compression for r in mine]),
@@ -243,7 +247,7 @@ def table_rows(summaries: Sequence[StrategySummary]) -> tuple[list[str], list[li
     """
     metrics = shown_metrics(summaries)
     reported = any(s.reported_tokens is not None for s in summaries)
-    columns = ["Strategy", "n", "unans.", *metrics, "Tokens"]
+    columns = ["Strategy", "n", "unans.", *metrics, "Tokens", "Compact"]
     columns += ["LLM tokens"] if reported else []
     columns += ["Compression", "Latency (ms)"]
     rows = []
@@ -251,6 +255,7 @@ def table_rows(summaries: Sequence[StrategySummary]) -> tuple[list[str], list[li
         row = [s.strategy, str(s.questions - s.unanswerable), str(s.unanswerable)]
         row += [_fmt(s.metrics[m]) for m in metrics]
         row.append(f"{s.tokens:.0f}")
+        row.append("n/a" if s.compact_tokens is None else f"{s.compact_tokens:.0f}")
         if reported:
             row.append("n/a" if s.reported_tokens is None else f"{s.reported_tokens:.0f}")
         row += [f"{100 * s.compression:.2f} %", f"{1000 * s.latency_s:.1f}"]
@@ -275,7 +280,8 @@ def summary_markdown(evaluation: Evaluation, summaries: Sequence[StrategySummary
     lines.append(
         "Metrics averaged over trials (§VI-A): S_text judge score, F1_binary (True positive), "
         "F1_node per-question set F1, A_time within 2 min; tokens are o200k_base tokens of the "
-        "question plus the JSON shown, per question; compression = 1 − |json(G_Q)| / |json(G)|."
+        "question plus the JSON shown, per question (Compact: with the compact prompt text that the "
+        "LLM answerer sends instead); compression = 1 − |json(G_Q)| / |json(G)|."
     )
     return "\n".join(lines) + "\n"
 
@@ -296,6 +302,7 @@ def summary_csv(evaluation: Evaluation, summaries: Sequence[StrategySummary]) ->
             "trials",
             *metrics,
             "tokens",
+            "compact_tokens",
             "reported_tokens",
             "context_chars",
             "compression",
@@ -312,6 +319,7 @@ def summary_csv(evaluation: Evaluation, summaries: Sequence[StrategySummary]) ->
                 s.trials,
                 *("" if s.metrics[m] is None else repr(s.metrics[m]) for m in metrics),
                 repr(s.tokens),
+                "" if s.compact_tokens is None else repr(s.compact_tokens),
                 "" if s.reported_tokens is None else repr(s.reported_tokens),
                 repr(s.context_chars),
                 repr(s.compression),

@@ -29,7 +29,8 @@ from eggraph.eval.qa import QARecord, modality_counts
 from eggraph.eval.report import classify_failure, evidence_nodes, view_holds
 from eggraph.eval.strategies import STRATEGIES, Strategy, get_strategy
 from eggraph.eval.tokens import compression, count_tokens, json_text
-from eggraph.formats.reference import view_to_reference_dict
+from eggraph.formats.compact import view_to_compact
+from eggraph.formats.reference import is_reference, view_to_reference_dict
 from eggraph.graph import EventGroundingGraph
 from eggraph.reason.base import Modality
 from eggraph.reason.registry import Reasoner
@@ -43,7 +44,9 @@ class QuestionResult:
     """One answered question of one strategy and trial, as a line of ``questions.jsonl``.
 
     Sizes: ``context_chars`` is |json(shown)|, ``compression`` is 1 − that / |json(G)|,
-    ``tokens`` counts o200k_base tokens of the question plus the JSON shown. ``needed`` are the
+    ``tokens`` counts o200k_base tokens of the question plus the JSON shown, ``compact_tokens``
+    the same with the compact prompt text of that view (what the LLM answerer sends; None for a
+    strategy whose context is not a graph). ``needed`` are the
     node ids the truth facts name, ``missing`` those of them not in G_Q; ``failure`` is None for
     a passed question, else "parse", "pruning", "reasoning" or "unclassified".
     """
@@ -71,6 +74,7 @@ class QuestionResult:
     context_chars: int
     compression: float
     tokens: int
+    compact_tokens: int | None
     latency_s: float
     usage: dict[str, int] = field(default_factory=dict)
 
@@ -226,6 +230,9 @@ def _ask(
         context_chars=len(context),
         compression=compression(len(context), full_chars),
         tokens=count_tokens(record.question) + count_tokens(context),
+        compact_tokens=count_tokens(record.question) + count_tokens(view_to_compact(shown.view))
+        if is_reference(shown.context)
+        else None,
         latency_s=latency,
         usage=dict(answer.usage),
     )

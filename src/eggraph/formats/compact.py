@@ -137,10 +137,25 @@ def _object_lines(
     if membership is not None:
         lines.append(f"  in: {membership}")
     if histories and obj.positions:
-        lines.append("  pos: " + days.grouped((p.t, _xyz(p.position)) for p in obj.positions))
+        lines.append("  pos: " + days.grouped(_unchanged_marked(obj)))
     if obj.states:
         lines.append("  state: " + days.grouped((s.t, quote(s.state)) for s in obj.states))
     return lines
+
+
+def _unchanged_marked(obj: ObjectNode) -> list[tuple[int, str]]:
+    """Return (t, "x y z") per position sample, with ``=`` where it repeats the previous one.
+
+    Furniture and objects left alone are measured at the same place event after event; writing
+    ``=`` keeps every sample's time (a fact of V^i) for one token instead of nine.
+    """
+    samples: list[tuple[int, str]] = []
+    previous: str | None = None
+    for p in obj.positions:
+        xyz = _xyz(p.position)
+        samples.append((p.t, "=" if xyz == previous else xyz))
+        previous = xyz
+    return samples
 
 
 def _poses_line(poses: Sequence[ObservationPose], start: int) -> str:
@@ -190,7 +205,7 @@ def view_to_compact(view: View, *, histories: bool = True) -> str:
 
 _OBJECT_LEGENDS = (
     ("  in: ", "; in: day: time room (from then on)"),
-    ("  pos: ", "; pos: day: time x y z"),
+    ("  pos: ", "; pos: day: time x y z (= unchanged)"),
     ("  state: ", "; state: day: time state"),
 )
 _EVENT_LEGENDS = (
