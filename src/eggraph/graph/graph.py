@@ -8,12 +8,18 @@ the questions pruning and reasoning ask cheap at a robot's lifetime of events (1
   bounded (k counts the events starting in [start - longest, end]);
 - event edges by event and by spatial node, spatial edges by parent and by child — O(k);
 - adding an event: O(log n) to find its place, append in the common in-order case.
+
+E^E is stored once, in the per-event edge lists the operators read; ``event_edges`` is a
+read-only mapping over them (``EventEdgeTable``) rather than a second, global id → edge dict,
+which cost ~130-170 B per event at three edges an event — most of the headroom under the issue's
+1 KB-per-event budget.
 """
 
 from __future__ import annotations
 
 from bisect import bisect_left, bisect_right
-from collections.abc import Iterable, Iterator, Mapping
+from collections.abc import ItemsView, Iterable, Iterator, Mapping, ValuesView
+from itertools import chain
 from typing import Any
 
 from eggraph.clock import zone
@@ -32,6 +38,77 @@ from eggraph.graph.view import View
 Node = ObjectNode | RoomNode | EventNode
 
 
+class EventEdgeTable(Mapping[int, EventEdge]):
+    """E^E as a read-only id → edge mapping over the graph's per-event edge lists.
+
+    ``len``, ``values()`` and ``items()`` walk the lists (event by event, each in insertion
+    order). Looking an edge up by id is rare (files restoring ids out of order, tests), so the
+    id index behind ``[id]`` and ``in`` is built on first use and then kept up to date.
+    """
+
+    def __init__(self, by_event: dict[int, list[EventEdge]]) -> None:
+        self._by_event = by_event
+        self._count = 0
+        self._index: dict[int, EventEdge] | None = None
+
+    def _added(self, edge: EventEdge) -> None:
+        self._count += 1
+        if self._index is not None:
+            self._index[edge.id] = edge
+
+    def _ids(self) -> dict[int, EventEdge]:
+        if self._index is None:
+            self._index = {e.id: e for e in self._edges()}
+        return self._index
+
+    def _edges(self) -> Iterator[EventEdge]:
+        return chain.from_iterable(self._by_event.values())
+
+    def __getitem__(self, edge_id: int) -> EventEdge:
+        return self._ids()[edge_id]
+
+    def __contains__(self, edge_id: object) -> bool:
+        return edge_id in self._ids()
+
+    def __iter__(self) -> Iterator[int]:
+        return (e.id for e in self._edges())
+
+    def __len__(self) -> int:
+        return self._count
+
+    def values(self) -> ValuesView[EventEdge]:
+        """Return the edges, without building the id index."""
+        return _EdgeValues(self)
+
+    def items(self) -> ItemsView[int, EventEdge]:
+        """Return (id, edge) pairs, without building the id index."""
+        return _EdgeItems(self)
+
+    def __repr__(self) -> str:
+        return f"EventEdgeTable({len(self)} event edges)"
+
+
+class _EdgeValues(ValuesView[EventEdge]):
+    def __init__(self, table: EventEdgeTable) -> None:
+        super().__init__(table)
+        self._table = table
+
+    def __iter__(self) -> Iterator[EventEdge]:
+        return self._table._edges()
+
+    def __contains__(self, edge: object) -> bool:
+        return any(e == edge for e in self._table._edges())
+
+
+class _EdgeItems(ItemsView[int, EventEdge]):
+    def __init__(self, table: EventEdgeTable) -> None:
+        super().__init__(table)
+        self._table = table
+
+    def __iter__(self) -> Iterator[tuple[int, EventEdge]]:
+        return ((e.id, e) for e in self._table._edges())
+
+
 class EventGroundingGraph:
     """G = (N^S, N^E, E^S, E^E) with the indexes pruning needs (§IV-A).
 
@@ -46,7 +123,6 @@ class EventGroundingGraph:
         self.rooms: dict[int, RoomNode] = {}
         self.events: dict[int, EventNode] = {}
         self.spatial_edges: dict[int, SpatialEdge] = {}
-        self.event_edges: dict[int, EventEdge] = {}
         self.attributes: dict[str, Any] = {}
         self._object_names: dict[str, int] = {}
         self._room_names: dict[str, int] = {}
@@ -54,6 +130,7 @@ class EventGroundingGraph:
         self._start_order: list[int] = []
         self._longest = 0
         self._edges_of_event: dict[int, list[EventEdge]] = {}
+        self.event_edges = EventEdgeTable(self._edges_of_event)
         self._edges_of_node: dict[int, list[EventEdge]] = {}
         self._children: dict[int, list[SpatialEdge]] = {}
         self._parents: dict[int, list[SpatialEdge]] = {}
@@ -71,9 +148,13 @@ class EventGroundingGraph:
         return wanted
 
     def _take_edge_id(self, wanted: int | None) -> int:
+        # Every used id is below the next id, so an id at or above it (a file listing its edges
+        # in id order) is new without consulting the event-edge id index.
         if wanted is None:
             wanted = self._next_edge_id
-        elif wanted in self.spatial_edges or wanted in self.event_edges:
+        elif wanted < self._next_edge_id and (
+            wanted in self.spatial_edges or wanted in self.event_edges
+        ):
             raise GraphError(f"edge id {wanted} is already used", field="edge_id")
         self._next_edge_id = max(self._next_edge_id, wanted + 1)
         return wanted
@@ -195,9 +276,9 @@ class EventGroundingGraph:
         if node not in self.objects and node not in self.rooms:
             raise GraphError(f"event edge names unknown spatial node {node}", field="to_object")
         edge = EventEdge(self._take_edge_id(id), event, node, role, kind)
-        self.event_edges[edge.id] = edge
         self._edges_of_event.setdefault(event, []).append(edge)
         self._edges_of_node.setdefault(node, []).append(edge)
+        self.event_edges._added(edge)
         return edge
 
     def add_spatial_edge(
