@@ -38,3 +38,10 @@ def test_demo_refuses_to_delete_a_folder_that_is_not_a_simulated_dataset(tmp_pat
     assert result.exit_code == 2
     assert "holds no simulated dataset" in result.output
     assert (precious / "thesis.tex").read_text() == "years of work"
+
+
+def test_demo_checks_the_reasoner_before_any_work(tmp_path: Path) -> None:
+    result = CliRunner().invoke(app, ["demo", "-o", str(tmp_path / "demo"), "--reasoner", "oracle"])
+    assert result.exit_code == 2
+    assert "unknown reasoner 'oracle'" in result.output
+    assert not (tmp_path / "demo").exists()

@@ -51,12 +51,14 @@ def register(app: typer.Typer) -> None:
         from eggraph.ingest import build_graph
         from eggraph.ingest.scoring import score_build
         from eggraph.reason.memory import Memory
+        from eggraph.reason.registry import require_reasoner
         from eggraph.sim import CameraSpec, simulate
 
         console = Console()
         dataset, graph_file, results = out / "dataset", out / "graph.json", out / "results"
         began = time.perf_counter()
         with fail_on_egg_error():
+            require_reasoner(reasoner)
             configure_llm(reasoner, model=model, base_url=base_url, no_cache=no_cache)
             camera = CameraSpec()
             camera = camera.scaled(width, round(width * camera.height / camera.width))

@@ -40,19 +40,23 @@ def register_reasoner(name: str, factory: ReasonerFactory) -> None:
     REASONERS[name] = factory
 
 
-def get_reasoner(name: str, graph: EventGroundingGraph) -> Reasoner:
-    """Return the reasoner ``name`` made for ``graph``; raise ``ReasonerError`` listing the known ones."""
-    if name not in REASONERS and name in LLM_REASONERS:
-        from eggraph.reason.llm.plugins import register_reasoners
-
-        register_reasoners()
-    factory = REASONERS.get(name)
-    if factory is None:
+def require_reasoner(name: str) -> None:
+    """Raise ``ReasonerError`` listing the known reasoners unless ``name`` is one (checks early)."""
+    if name not in REASONERS and name not in LLM_REASONERS:
         names = ", ".join(sorted({*REASONERS, *LLM_REASONERS}))
         raise ReasonerError(
             f"unknown reasoner {name!r}; expected one of {names}", field="--reasoner"
         )
-    return replace(factory(graph), name=name)
+
+
+def get_reasoner(name: str, graph: EventGroundingGraph) -> Reasoner:
+    """Return the reasoner ``name`` made for ``graph``; raise ``ReasonerError`` listing the known ones."""
+    require_reasoner(name)
+    if name not in REASONERS:
+        from eggraph.reason.llm.plugins import register_reasoners
+
+        register_reasoners()
+    return replace(REASONERS[name](graph), name=name)
 
 
 def _offline(graph: EventGroundingGraph) -> Reasoner:
