@@ -1073,18 +1073,16 @@ def _sentence(value: Any, r: _Result, modality: Modality) -> str:
         shown = "yes" if value else "no"
     elif modality is Modality.DURATION and isinstance(value, float):
         shown = _fmt_duration(value)
-    cite = ""
-    nodes = list(r.nodes_used)
-    if nodes:
-        cite = f" [nodes {', '.join(str(n) for n in dict.fromkeys(nodes))}"
-        cite += (
-            f"; edges {', '.join(str(e) for e in dict.fromkeys(r.edges_used))}]"
-            if r.edges_used
-            else "]"
-        )
-    elif r.edges_used:
-        cite = f" [edges {', '.join(str(e) for e in dict.fromkeys(r.edges_used))}]"
-    return f"{str(shown)[:300]}: {r.because}{cite}."
+    # The citation goes in parentheses, not square brackets: a console that reads markup (rich,
+    # as ``egg demo`` prints) takes "[nodes 3, 16]" for a style tag and drops it, leaving " .".
+    cited = []
+    if r.nodes_used:
+        cited.append(f"nodes {', '.join(str(n) for n in dict.fromkeys(r.nodes_used))}")
+    if r.edges_used:
+        cited.append(f"edges {', '.join(str(e) for e in dict.fromkeys(r.edges_used))}")
+    because = r.because.strip().rstrip(".:;, ")
+    cite = f" ({'; '.join(cited)})" if cited else ""
+    return f"{str(shown)[:300]}: {because}{cite}."
 
 
 def _cite(event: EventNode, tz: str) -> str:
