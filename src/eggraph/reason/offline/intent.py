@@ -27,6 +27,8 @@ from dataclasses import dataclass, field, replace
 from enum import Enum
 from typing import TYPE_CHECKING
 
+from lemminflect import getAllLemmas
+
 from eggraph.errors import EggError
 from eggraph.reason.base import Modality
 from eggraph.reason.offline.grounding import Concept, GraphIndex
@@ -1009,6 +1011,9 @@ def _focus_of(words: list[str], lemmas: list[str], info: dict[str, object]) -> F
     if words and words[0] in _AUX and (wh is None or (wh > 0 and not _embedded_wh(words, wh))):
         # "did I make coffee ...?" unless the aux wraps an embedded wh-question
         return Focus.YESNO
+    fragment = _fragment_focus(words, lemmas, info) if wh is None else None
+    if fragment is not None:
+        return fragment
     if wh is None and words and (words[0] in _DETERMINERS or words[0] in _HEAD_FILLERS):
         # a bare noun phrase ("the coordinates of the mug when last seen?") reads as "what is ..."
         focus = _focus_of(["what", "is", *words], ["what", "be", *lemmas], info)
@@ -1132,6 +1137,84 @@ def _focus_of(words: list[str], lemmas: list[str], info: dict[str, object]) -> F
     ):
         return Focus.ACTIVITY
     return Focus.OBJECT
+
+
+_EXISTENTIAL = frozenset(["any", "anything", "anyone", "anybody", "someone", "somebody"])
+_FRAGMENT_FOCI: dict[str, Focus] = {
+    "location": Focus.LOCATION,
+    "whereabouts": Focus.LOCATION,
+    "position": Focus.LOCATION,
+    "coordinates": Focus.LOCATION,
+    "coordinate": Focus.LOCATION,
+    "xyz": Focus.LOCATION,
+    "duration": Focus.DURATION,
+    "length": Focus.DURATION,
+    "period": Focus.INTERVAL,
+    "interval": Focus.INTERVAL,
+    "window": Focus.INTERVAL,
+    "span": Focus.INTERVAL,
+    "timespan": Focus.INTERVAL,
+    "timeframe": Focus.INTERVAL,
+    "colour": Focus.APPEARANCE,
+    "color": Focus.APPEARANCE,
+    "material": Focus.APPEARANCE,
+    "appearance": Focus.APPEARANCE,
+    "state": Focus.STATE,
+    "status": Focus.STATE,
+    "time": Focus.TIME,
+    "date": Focus.TIME,
+}
+"""Nouns that say what a verbless fragment asks for: "phone location", "colour of the mug"."""
+_FRAGMENT_PREDICATES = frozenset(["in", "inside", "at", "on", "near", "under", "by", "still"])
+
+
+def _fragment_focus(words: list[str], lemmas: list[str], info: dict[str, object]) -> Focus | None:
+    """Return the focus of a question with no wh-word and no leading auxiliary, if it is a fragment.
+
+    People type fragments: "red mug?" (where is it), "phone location", "colour of the handset?",
+    "number of times the mug was used?", "any tea today?", "coffee made around noon?". A focus
+    noun at the end or before "of" names what is wanted (the most specific one: "time window"
+    is an interval); "any ..." or a participle or a place preposition make a yes/no question;
+    a bare noun phrase asks where the thing is. An imperative ("describe the mug") is not a
+    fragment: None lets the caller read it.
+    """
+    if not words:
+        return None
+    first = getAllLemmas(words[0])
+    if "VERB" in first and first["VERB"][0] == words[0] and "NOUN" not in first:
+        return None
+    if words[0] in _EXISTENTIAL:
+        return Focus.YESNO
+    if lemmas[0] in _GENERIC_OBJECT:
+        info["wh_at"] = 0
+        return Focus.OBJECT
+    for i, word in enumerate(words[:-1]):
+        if word in ("number", "count") and words[i + 1] == "of":
+            info["wh_at"] = i + 1
+            if i + 2 < len(words) and words[i + 2] in ("times", "occasions", "events"):
+                info["count_of"] = "events"
+            return Focus.COUNT
+    named = [
+        _FRAGMENT_FOCI[w]
+        for i, w in enumerate(words)
+        if w in _FRAGMENT_FOCI and (i == len(words) - 1 or words[i + 1] == "of")
+    ]
+    if named:
+        focus = next((f for f in named if f is not Focus.TIME), named[0])
+        if focus is Focus.LOCATION:
+            info["copula"] = info["present"] = True
+        return focus
+    if any(w in _FRAGMENT_PREDICATES or _participle(w) for w in words):
+        return Focus.YESNO
+    info["copula"] = info["present"] = True
+    return Focus.LOCATION
+
+
+def _participle(word: str) -> bool:
+    """Return whether ``word`` reads only as an inflected verb ("made", "brewed", "washed")."""
+    readings = getAllLemmas(word)
+    verb = readings.get("VERB")
+    return bool(verb) and verb[0] != word and ("NOUN" not in readings or word.endswith("ed"))
 
 
 _AFTER_MAIN_DO = frozenset(
