@@ -55,3 +55,9 @@ def test_missing_output_or_bad_check_folder_exit_2(tmp_path: Path) -> None:
     assert result.exit_code == 2 and "camera.yaml" in result.output
     result = runner.invoke(app, ["sim", "--days", "0", "--no-render", "-o", str(tmp_path / "x")])
     assert result.exit_code == 2 and "days" in result.output
+
+
+def test_check_of_a_missing_folder_is_one_line_and_exit_2(tmp_path: Path) -> None:
+    result = CliRunner().invoke(app, ["sim", "--check", str(tmp_path / "nope")])
+    assert result.exit_code == 2
+    assert result.output.strip() == f"egg: {tmp_path / 'nope'}: no such dataset folder"

@@ -151,6 +151,8 @@ def back_project(
 
 def check_dataset(root: Path, tolerance_m: float = DEFAULT_TOLERANCE_M) -> CheckReport:
     """Back-project every mask of the dataset at ``root`` and measure it against the truth log."""
+    if not root.is_dir():
+        raise DatasetError("no such dataset folder", file=root)
     camera = _load_yaml(root / "camera.yaml")
     _require(
         camera,
