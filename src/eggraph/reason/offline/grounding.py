@@ -33,6 +33,7 @@ from eggraph.reason.offline.lexicon import (
     COLOURS,
     CONSUMABLES,
     FOODS,
+    HYPERNYMS,
     MATERIAL_FAMILY,
     MATERIALS,
     OBJECT_GROUPS,
@@ -365,6 +366,8 @@ class GraphIndex:
         for gi in groups:
             for member in _ACTIVITY_MEMBERS[gi]:
                 alternatives.setdefault(frozenset(member), SYNONYM)
+        for member in HYPERNYMS.get(" ".join(key), ()):
+            alternatives.setdefault(frozenset({member}), SYNONYM)
         if (
             len(key) == 1
             and key[0] not in self.postings

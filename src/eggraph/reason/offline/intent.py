@@ -115,8 +115,17 @@ _PREFIXES: tuple[tuple[str, ...], ...] = tuple(
         "i am curious",
         "please",
         "hey robot",
+        "hey",
+        "hi",
+        "hello",
         "robot",
         "quick question",
+        "quick one",
+        "one more thing",
+        "by the way",
+        "btw",
+        "excuse me",
+        "sorry",
         "question",
     )
 )
@@ -209,6 +218,10 @@ _FOCUS_NOUNS = frozenset(
         "period",
         "interval",
         "span",
+        "window",
+        "timespan",
+        "timeframe",
+        "whereabouts",
         "date",
         "day",
         "hour",
@@ -262,6 +275,7 @@ MOTION = frozenset(
 )
 """Verbs that, with an object and a room, say only that the object came to be in the room."""
 _PHRASAL: dict[tuple[str, str], tuple[str, ...]] = {
+    ("take", "place"): (),  # "took place" is "happened": scaffolding, not taking
     ("leave", "with"): ("take", "away"),
     ("walk", "off"): ("take", "away"),
     ("get", "rid"): ("throw", "away"),
@@ -426,9 +440,11 @@ class Analyzer:
         main_idx = [i for i in range(len(tokens)) if not used[i] and not _in(i, anchor_range)]
         drop = _TIME_META if focus.value in _TIME_FOCI else frozenset()
         if focus.value in _TIME_FOCI and re.search(
-            r"\b(?:it|that|this)\s+(?:take|took|takes)\b", norm
+            r"\b(?:it|that|this)\s+(?:take|took|takes)\b|\b(?:take|took|takes)\s*(?:[?.!]|$|to\b)",
+            norm,
         ):
-            drop = drop | {"take"}  # "how long did it take to ...": time, not taking
+            # "how long did it take to ...", "how long did the tea take?": time, not taking
+            drop = drop | {"take"}
         main = self._clause(tokens, main_idx, drop)
         anchor = None
         if anchor_range is not None:

@@ -537,7 +537,7 @@ ROOM_GROUPS: tuple[frozenset[str], ...] = tuple(
         "bedroom|bed room|sleeping room|guest room|master bedroom",
         "bathroom|restroom|toilet|washroom|wc|lavatory|loo|shower room",
         "dining room|dining area|dinette|eating area",
-        "hallway|corridor|hall|entrance|entryway|foyer|lobby|passage|entry",
+        "hallway|corridor|hall|entrance|entryway|foyer|lobby|passage|entry|passageway",
         "meeting room|conference room|boardroom|seminar room",
         "laundry room|utility room|laundry",
         "lab|laboratory|workshop",
@@ -554,10 +554,10 @@ OBJECT_GROUPS: tuple[frozenset[str], ...] = tuple(
     frozenset(group.split("|"))
     for group in (
         "mug|cup|coffee cup|teacup|tea cup|coffee mug|tumbler",
-        "bottle|water bottle|flask|thermos|canteen",
+        "bottle|water bottle|flask|thermos|canteen|drinking bottle|sports bottle|vacuum flask",
         "glass|drinking glass|tumbler",
-        "laptop|computer|notebook computer|pc|macbook",
-        "phone|cellphone|cell phone|smartphone|mobile|mobile phone|telephone",
+        "laptop|computer|notebook computer|pc|macbook|chromebook|personal computer",
+        "phone|cellphone|cell phone|smartphone|mobile|mobile phone|telephone|handset|iphone|cellular",
         "tv|television|telly|screen",
         "monitor|screen|display",
         "sofa|couch|settee",
@@ -578,7 +578,7 @@ OBJECT_GROUPS: tuple[frozenset[str], ...] = tuple(
         "handbag|purse|bag",
         "jacket|coat",
         "chair|seat|stool|armchair",
-        "table|desk|counter|countertop",
+        "table|desk|counter|countertop|worktop|work surface",
         "lamp|light|light bulb",
         "headphones|headset|earphones|earbuds",
         "notebook|notepad|pad|journal",
@@ -791,3 +791,15 @@ FOODS: frozenset[str] = frozenset(
 )
 CONSUMABLES: frozenset[str] = BEVERAGES | FOODS
 """What people eat and drink: the object of "drink"/"eat"/"have", soft unless contradicted."""
+
+HYPERNYMS: dict[str, frozenset[str]] = {
+    "beverage": BEVERAGES,
+    "refreshment": BEVERAGES,
+    "liquid": BEVERAGES,
+    "hot drink": frozenset({"coffee", "tea", "espresso", "cappuccino", "latte", "cocoa"}),
+    "food": FOODS,
+    "meal": frozenset({"lunch", "breakfast", "dinner", "meal"}),
+    "snack": frozenset({"snack", "fruit", "apple", "banana", "cake", "cookie"}),
+}
+"""Words for a kind of thing that summaries name by its members: a question's "beverage" is
+the "tea" or "coffee" of an event. One-way, unlike the groups: "tea" is no "beverage" of coffee."""
