@@ -836,6 +836,16 @@ class Analyzer:
             pass
         if a.focus is Focus.APPEARANCE and a.target is None and main.concepts:
             a.focus = Focus.ACTIVITY
+        if (
+            a.focus is Focus.ACTIVITY
+            and a.present
+            and a.target is not None
+            and not a.target.generic
+            and not main.concepts
+            and a.anchor is None
+        ):
+            # "what is the coffee machine doing now?": a thing's doing is its state
+            a.focus = Focus.STATE
 
 
 def _discount(concept: Concept, named: set[str]) -> Concept:
@@ -1049,6 +1059,13 @@ def _focus_of(words: list[str], lemmas: list[str], info: dict[str, object]) -> F
     info["wh_at"] = wh
     info["copula"] = nxt in ("is", "are", "was", "were", "am")
     info["present"] = nxt in ("is", "are", "am")
+    if (
+        wh > 0
+        and words[wh - 1] in ("between", "from")
+        and (w0 == "when" or nxt in ("time", "times", "hour", "hours"))
+    ):
+        # "between which times ...", "from when to when ...": both ends of an occasion
+        return Focus.INTERVAL
     if w0 == "how":
         if re.match(r" (many|much) (minutes|hours|seconds|mins|secs|time) ", rest_text) and not (
             rest_text.startswith(" many times ")

@@ -330,10 +330,22 @@ def parse_time(text: str, now: int, tz: str) -> TimeExpr:
         else:
             tod_lo = minutes
     # -- parts of the day and clock points ----------------------------------------------------
-    for m in scan.find(r"\b(?:(in\s+the|this|during\s+the|at|around|that)\s+)?" + _PART_RE + r"\b"):
+    for m in scan.find(
+        r"\b(?:(in\s+the|this|during\s+the|at|around|that)\s+)?(?:(early|mid|late)\s+)?"
+        + _PART_RE
+        + r"\b"
+    ):
         if m.group(1) == "this":
             set_days(today, today + timedelta(days=1))
-        lo_h, hi_h = _PARTS[m.group(2)]
+        lo_h, hi_h = _PARTS[m.group(3)]
+        if m.group(2) is not None:
+            # "early" / "mid" / "late": the first, middle or last half of the part
+            quarter = (hi_h - lo_h) / 4
+            lo_h, hi_h = {
+                "early": (lo_h, lo_h + 2 * quarter),
+                "mid": (lo_h + quarter, hi_h - quarter),
+                "late": (hi_h - 2 * quarter, hi_h),
+            }[m.group(2)]
         if tod_lo is None and tod_hi is None:
             tod_lo, tod_hi = lo_h * 60, hi_h * 60
     for m in scan.find(_CLOCK_RE.pattern):
