@@ -277,6 +277,39 @@ class _Solver:
         what = " ".join(p for p in parts if p) or "matching the question"
         return f"no event {what} was observed"
 
+    def state_changes(self) -> list[tuple[int, ObjectNode]]:
+        """Return (time, object), oldest first, for each time an object the question names
+        entered the state its verb says ("switched on", "opened"), in the window, up to now.
+
+        States are the time-variant attributes V^i (§III): a device's switching is recorded
+        there even when no event summary mentions it.
+        """
+        wanted = self.a.change
+        if wanted is None:
+            return []
+        lo, hi = self.window() or (None, None)
+        found: list[tuple[int, ObjectNode]] = []
+        for oid in sorted(self.target_ids() | self.landmark_ids()):
+            obj = self.graph.objects[oid]
+            before: str | None = None
+            for sample in obj.states:
+                state = sample.state.lower()
+                if (
+                    state == wanted
+                    and before != wanted
+                    and sample.t <= self.now
+                    and (lo is None or sample.t >= lo)
+                    and (hi is None or sample.t <= hi)
+                ):
+                    found.append((sample.t, obj))
+                before = state
+        return sorted(found, key=lambda change: (change[0], change[1].id))
+
+    def _cite_changes(self, changes: list[tuple[int, ObjectNode]], r: _Result) -> str:
+        r.nodes_used += list(dict.fromkeys(obj.id for _, obj in changes))
+        shown = ", ".join(f"{obj.name} at {self._wall(t)}" for t, obj in changes[-3:])
+        return f"'{self.a.change}' state recorded for {shown}"
+
     # -- objects ------------------------------------------------------------------------------
 
     def target_ids(self) -> set[int]:
@@ -495,6 +528,11 @@ class _Solver:
             r.because = f"no object in the graph matches '{target.text}'"
             r.confidence = 0.8
             return
+        changes = self.state_changes()
+        if changes:
+            r.boolean = not a.negated
+            r.because = self._cite_changes(changes, r)
+            return
         if a.state is not None and target is not None and not a.main.concepts:
             obj = self.one_object(r)
             state = _state_at(obj, self.moment())
@@ -561,7 +599,11 @@ class _Solver:
     def count(self, r: _Result) -> None:
         a = self.a
         graph = self.graph
-        if a.count_of == "events":
+        changes = self.state_changes() if a.count_of == "events" else []
+        if changes:
+            n = len(changes)
+            r.because = f"{n} changes: " + self._cite_changes(changes, r)
+        elif a.count_of == "events":
             events = self.events()
             n = len(events)
             r.nodes_used += [e.id for e in events]
@@ -776,6 +818,15 @@ class _Solver:
             r.edges_used.append(edge.id)
             r.nodes_used += [obj.id, edge.parent]
             r.because = f"spatial edge {edge.id} puts {obj.name} in {self.graph.rooms[edge.parent].name} from {self._wall(edge.start)}"
+            return
+        changes = self.state_changes()
+        if changes:
+            t, obj = changes[0] if a.order == "first" else changes[-1]
+            if len(changes) > 1 and a.order is None:
+                r.confidence = min(r.confidence, 0.6)
+            r.time = t
+            r.interval = (t, t)
+            r.because = self._cite_changes([(t, obj)], r)
             return
         events = self.events()
         event = self.pick_event(events, r)

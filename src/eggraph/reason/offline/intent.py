@@ -39,8 +39,11 @@ from eggraph.reason.offline.lexicon import (
     MATERIALS,
     NEGATIONS,
     SCAFFOLD,
+    STATE_CHANGE_VERBS,
     STATE_WORDS,
     STOPWORDS,
+    SWITCH_PARTICLES,
+    SWITCH_VERBS,
 )
 from eggraph.reason.offline.text import ARTICLES, Token, normalize, tokenize
 from eggraph.reason.offline.timeparse import TimeExpr, parse_time
@@ -387,6 +390,7 @@ class Analysis:
     count_of: str = "objects"  # or "events", "rooms"
     target: Mention | None = None
     state: str | None = None
+    change: str | None = None  # "when was it switched on": the state an object came to be in
     copula: bool = False  # "where IS the mug", "is the mug in the kitchen"
     present: bool = False  # the copula is in the present tense: "where is", not "where was"
     endpoint: str = "start"  # which end of an occasion a time question asks for
@@ -490,6 +494,7 @@ class Analyzer:
         analysis.present = bool(focus_info.get("present"))
         analysis.count_of = str(focus_info.get("count_of", "objects"))
         self._selectors(analysis, tokens, main_idx, words)
+        analysis.change = _state_change(tokens, main_idx, copular=_copular(body, analysis))
         if focus_info.get("seen"):
             analysis.seen = True
             analysis.order = analysis.order or focus_info.get("order")  # type: ignore[assignment]
@@ -846,6 +851,36 @@ class Analyzer:
         ):
             # "what is the coffee machine doing now?": a thing's doing is its state
             a.focus = Focus.STATE
+
+
+def _copular(body: list[Token], a: Analysis) -> str | None:
+    """Return the tense ("present", "past") when the question's verb is "be", else None."""
+    first = next((t.text for t in body if t.kind != "punct"), "")
+    if first in ("is", "are", "am") or (a.copula and a.present):
+        return "present"
+    return "past" if a.copula or first in ("was", "were") else None
+
+
+def _state_change(tokens: list[Token], idx: list[int], *, copular: str | None) -> str | None:
+    """Return the state a verb of the clause says an object entered ("switched on" → "on").
+
+    A switch verb takes its particle up to four words on ("turn the machine on"); a verb such
+    as "open" counts when it is a verb, not a state after "be". "Is it switched on" asks about
+    the state now; "was the laptop opened" is a change, "was it closed" the state itself.
+    """
+    if copular == "present":
+        return None
+    spoken = [i for i in idx if tokens[i].kind != "punct"]
+    for k, i in enumerate(spoken):
+        tok = tokens[i]
+        if tok.lemma in SWITCH_VERBS:
+            for j in spoken[k + 1 : k + 5]:
+                if tokens[j].text in SWITCH_PARTICLES:
+                    return SWITCH_PARTICLES[tokens[j].text]
+        state = STATE_CHANGE_VERBS.get(tok.lemma)
+        if state is not None and not (copular is not None and tok.text in STATE_WORDS):
+            return state
+    return None
 
 
 def _discount(concept: Concept, named: set[str]) -> Concept:

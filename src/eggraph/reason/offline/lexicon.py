@@ -728,6 +728,24 @@ STATE_WORDS: frozenset[str] = frozenset(
 )
 """Operational states (time-variant attributes V^i, §III) a yes/no question may ask about."""
 
+SWITCH_VERBS: frozenset[str] = frozenset(["turn", "switch", "power", "flip", "shut"])
+"""Verbs that with a particle ("turn ... on", "shut off") change a device's state."""
+SWITCH_PARTICLES: dict[str, str] = {"on": "on", "off": "off", "down": "off", "up": "on"}
+"""The state a switch verb's particle leads to."""
+STATE_CHANGE_VERBS: dict[str, str] = {
+    "open": "open",
+    "close": "closed",
+    "shut": "closed",
+    "lock": "locked",
+    "unlock": "unlocked",
+    "plug": "plugged",
+    "unplug": "unplugged",
+    "activate": "on",
+    "deactivate": "off",
+}
+"""Verbs whose occurrence is an object entering a state: "when was the laptop opened?" asks
+for the time its state became "open", whether or not an event summary says so."""
+
 PARTICLES: frozenset[str] = frozenset(
     [
         "up",
