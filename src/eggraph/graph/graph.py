@@ -32,6 +32,7 @@ from eggraph.graph.model import (
     RoomNode,
     SpatialEdge,
     Vec3,
+    vec3,
 )
 from eggraph.graph.view import View
 
@@ -175,7 +176,7 @@ class EventGroundingGraph:
         if name in self._room_names:
             raise GraphError(f"room {name!r} already exists", field="name")
         room = RoomNode(
-            self._take_node_id(id), name, _vec(position), bounds, layer, attributes or {}
+            self._take_node_id(id), name, vec3(position), bounds, layer, attributes or {}
         )
         self.rooms[room.id] = room
         self._room_names[name] = room.id
@@ -240,8 +241,8 @@ class EventGroundingGraph:
             summary,
             room,
             pose_tuple,
-            _vec(position) if position is not None else None,
-            attributes or {},
+            vec3(position) if position is not None else None,
+            attributes or None,
         )
         self.events[event.id] = event
         self._index_event(event)
@@ -455,8 +456,3 @@ class EventGroundingGraph:
             f"{len(self.events)} events, {len(self.spatial_edges)} spatial edges, "
             f"{len(self.event_edges)} event edges, timezone={self.timezone!r})"
         )
-
-
-def _vec(value: Iterable[float]) -> Vec3:
-    x, y, z = value
-    return (float(x), float(y), float(z))

@@ -30,6 +30,18 @@ Vec3 = tuple[float, float, float]
 Quat = tuple[float, float, float, float]
 
 
+def vec3(value: Any) -> Vec3:
+    """Return ``value`` as a tuple of three floats, reusing it when it already is one.
+
+    A graph keeps one position per event and per history sample; reusing the caller's tuple
+    instead of copying it saves 64 B each (the issue's budget is 1 KB per event).
+    """
+    if type(value) is tuple and len(value) == 3 and all(type(c) is float for c in value):
+        return value
+    x, y, z = value
+    return (float(x), float(y), float(z))
+
+
 @dataclass(frozen=True, slots=True)
 class Pose:
     """A rigid pose in the map frame: position (m) and quaternion (x, y, z, w)."""
@@ -84,7 +96,7 @@ class ObjectNode:
 
     def add_position(self, t: int, position: Vec3) -> None:
         """Insert a position sample, keeping the history time-sorted."""
-        sample = PositionSample(t, (float(position[0]), float(position[1]), float(position[2])))
+        sample = PositionSample(t, vec3(position))
         if not self.positions or self.positions[-1].t <= t:
             self.positions.append(sample)
         else:
@@ -134,7 +146,9 @@ class EventNode:
 
     ``start``/``end`` bound T (ns, start <= end); ``poses`` are the observation poses during T;
     ``position`` is their mean camera position (§V-A); ``summary`` is s_T; ``room`` is the id of
-    the room it happened in (mirrored by a location event edge), or None.
+    the room it happened in (mirrored by a location event edge), or None. ``attributes`` holds
+    free extra attributes; most events have none, so the dict is made on first use (an empty
+    dict per event is 64 B of the issue's 1 KB budget) — to a reader it is always a dict.
     """
 
     id: int
@@ -144,9 +158,25 @@ class EventNode:
     room: int | None = None
     poses: tuple[ObservationPose, ...] = ()
     position: Vec3 | None = None
-    attributes: dict[str, Any] = field(default_factory=dict)
+    _attributes: dict[str, Any] | None = None
 
     kind = "event"
+
+    @property
+    def attributes(self) -> dict[str, Any]:
+        """Return the event's free extra attributes (a mutable dict, made on first use)."""
+        if self._attributes is None:
+            self._attributes = {}
+        return self._attributes
+
+    @attributes.setter
+    def attributes(self, value: dict[str, Any]) -> None:
+        self._attributes = value
+
+    @property
+    def has_attributes(self) -> bool:
+        """Return whether the event has any extra attribute, without making an empty dict."""
+        return bool(self._attributes)
 
     @property
     def duration_ns(self) -> int:
