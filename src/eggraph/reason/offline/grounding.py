@@ -366,8 +366,8 @@ class GraphIndex:
         for gi in groups:
             for member in _ACTIVITY_MEMBERS[gi]:
                 alternatives.setdefault(frozenset(member), SYNONYM)
-        for kind in HYPERNYMS.get(" ".join(key), ()):
-            alternatives.setdefault(frozenset({kind}), SYNONYM)
+        for hyponym in HYPERNYMS.get(" ".join(key), ()):
+            alternatives.setdefault(frozenset({hyponym}), SYNONYM)
         if (
             len(key) == 1
             and key[0] not in self.postings
