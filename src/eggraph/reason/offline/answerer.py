@@ -336,7 +336,12 @@ class _Solver:
         """
         a = self.a
         exclude = self.place_ids()
-        found = role_objects(self.index, [e.id for e in events], a.main, exclude)
+        # "what did I boil water in?": with a real verb and no class, the object whose role
+        # the verb describes ("boils the water"), not every object of the event
+        by_role = (
+            bool(a.main.concepts) and not a.main.light and (a.target is None or a.target.generic)
+        )
+        found = role_objects(self.index, [e.id for e in events], a.main, exclude, by_role=by_role)
         targets = self.target_ids()
         if a.target is not None and not a.target.generic:
             found = {o: evs for o, evs in found.items() if o in targets}
@@ -377,11 +382,7 @@ class _Solver:
         events = self.events()
         used = self.objects_of(events)
         if a.negated:
-            pool = (
-                (targets or set(self.view.object_ids) or set(graph.objects))
-                - set(used)
-                - self.landmark_ids()
-            )
+            pool = (targets or self._present_objects()) - set(used) - self.landmark_ids()
             r.because = "objects of the description that took part in none of the events " + _ids(
                 events
             )
@@ -426,6 +427,23 @@ class _Solver:
             return sorted(chosen, key=lambda o: graph.objects[o].name)
         r.because = f"objects taking part in events {_ids(events)}"
         return sorted(used, key=lambda o: graph.objects[o].name)
+
+    def _present_objects(self) -> set[int]:
+        """Return the objects the spatial layer places somewhere in the window, up to now.
+
+        "Which items were never used?" asks about every object there was, not only those of
+        G_Q: G_Q holds the objects of the matching events, which the answer leaves out.
+        """
+        lo, hi = self.window() or (None, None)
+        hi = self.now if hi is None else min(hi, self.now)
+        return {
+            oid
+            for oid in self.graph.objects
+            if any(
+                e.start <= hi and (lo is None or e.end is None or e.end >= lo)
+                for e in self.graph.parent_edges(oid)
+            )
+        }
 
     def one_object(self, r: _Result) -> ObjectNode:
         """Return the single object the question is about (merged with its activity if any)."""

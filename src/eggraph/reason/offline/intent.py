@@ -588,8 +588,11 @@ class Analyzer:
                 continue
             kept.append(concept)
         if any(
-            (tokens[i].lemma == "have" and tokens[i].text != "have")
-            or tokens[i].text in ("have", "having")
+            (
+                (tokens[i].lemma == "have" and tokens[i].text != "have")
+                or tokens[i].text in ("have", "having")
+            )
+            and not _perfect(tokens, i)
             for i in positions
         ):
             light_words.add("have")  # "had a coffee", "having lunch": "have" is a stop word
@@ -851,6 +854,14 @@ class Analyzer:
         ):
             # "what is the coffee machine doing now?": a thing's doing is its state
             a.focus = Focus.STATE
+
+
+def _perfect(tokens: list[Token], i: int) -> bool:
+    """Return whether the "have" at ``i`` is the perfect auxiliary ("have not been used")."""
+    j = i + 1
+    while j < len(tokens) and tokens[j].text in ("not", "never", "ever", "already", "just", "i"):
+        j += 1
+    return j < len(tokens) and (tokens[j].text == "been" or _participle(tokens[j].text))
 
 
 def _copular(body: list[Token], a: Analysis) -> str | None:

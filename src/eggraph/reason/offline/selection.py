@@ -205,17 +205,25 @@ _PLACEMENT = frozenset(
 
 
 def role_objects(
-    index: GraphIndex, events: Iterable[int], clause: Clause, exclude: set[int]
+    index: GraphIndex,
+    events: Iterable[int],
+    clause: Clause,
+    exclude: set[int],
+    *,
+    by_role: bool = False,
 ) -> dict[int, list[int]]:
     """Return object id → events, for objects in ``events`` whose role fits the clause's activity.
 
-    Only for activities that single out an object (putting, taking, moving, §III's role
-    d^i_T): "what did I leave on the table?" wants the thing left, not the table or the other
-    objects of the event. When no role description fits, or the activity involves every object
-    alike ("make coffee" uses the mug and the machine), every involved object counts.
+    For activities that single out an object (putting, taking, moving, §III's role d^i_T),
+    and for any activity when ``by_role``: "what did I leave on the table?" wants the thing
+    left, not the table or the other objects of the event. When no role description fits, or
+    the activity involves every object alike ("make coffee" uses the mug and the machine),
+    every involved object counts.
     """
     graph = index.graph
-    singles_out = any(concept.alternatives[0][0] & _PLACEMENT for concept in clause.concepts)
+    singles_out = by_role or any(
+        concept.alternatives[0][0] & _PLACEMENT for concept in clause.concepts
+    )
     fitting: dict[int, list[int]] = {}
     anyrole: dict[int, list[int]] = {}
     for ev in events:
