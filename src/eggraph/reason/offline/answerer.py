@@ -882,7 +882,11 @@ class _Solver:
         if not events:
             raise _UnanswerableError(self.why_no_events())
         if a.total or (
-            len(events) > 1 and a.order is None and a.relation is None and a.rank is None
+            len(events) > 1
+            and a.order is None
+            and a.relation is None
+            and a.rank is None
+            and not a.definite
         ):
             total = sum(e.end - e.start for e in _merge_overlaps(events))
             r.duration = total / NS_PER_S

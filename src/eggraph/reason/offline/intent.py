@@ -391,6 +391,7 @@ class Analysis:
     target: Mention | None = None
     state: str | None = None
     change: str | None = None  # "when was it switched on": the state an object came to be in
+    definite: bool = False  # the activity is a definite noun: "the refill", "that call"
     copula: bool = False  # "where IS the mug", "is the mug in the kitchen"
     present: bool = False  # the copula is in the present tense: "where is", not "where was"
     endpoint: str = "start"  # which end of an occasion a time question asks for
@@ -495,6 +496,7 @@ class Analyzer:
         analysis.count_of = str(focus_info.get("count_of", "objects"))
         self._selectors(analysis, tokens, main_idx, words)
         analysis.change = _state_change(tokens, main_idx, copular=_copular(body, analysis))
+        analysis.definite = _definite_activity(tokens, main_idx, main)
         if focus_info.get("seen"):
             analysis.seen = True
             analysis.order = analysis.order or focus_info.get("order")  # type: ignore[assignment]
@@ -854,6 +856,23 @@ class Analyzer:
         ):
             # "what is the coffee machine doing now?": a thing's doing is its state
             a.focus = Focus.STATE
+
+
+def _definite_activity(tokens: list[Token], idx: list[int], clause: Clause) -> bool:
+    """Return whether an activity word of the clause follows "the", "that" or "this".
+
+    "How long did the refill take?" means one occasion, the best-matching one; "how long did
+    I spend refilling" may add several up.
+    """
+    heads = {m.last for m in clause.mentions}
+    said = {c.text.split()[0] for c in clause.concepts}
+    return any(
+        i > 0
+        and i not in heads
+        and tokens[i].text in said
+        and tokens[i - 1].text in ("the", "that", "this")
+        for i in idx
+    )
 
 
 def _perfect(tokens: list[Token], i: int) -> bool:
