@@ -876,7 +876,7 @@ class _Solver:
                 raise _UnanswerableError(f"{obj.name} was never in {self._room_names(rooms)}")
             r.duration = total / NS_PER_S
             r.nodes_used += [obj.id, *sorted(rooms)]
-            r.because = f"spatial edges {r.edges_used} of {obj.name} in {self._room_names(rooms)}"
+            r.because = f"time {obj.name} spent in {self._room_names(rooms)} by its spatial edges"
             return
         events = self.events()
         if not events:
