@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import heapq
 import logging
+import re
 from bisect import bisect_left, bisect_right
 from collections.abc import Callable, Collection, Iterable, Iterator, Sequence
 from dataclasses import dataclass, field
@@ -37,6 +38,7 @@ from eggraph.reason.offline.lexicon import (
     MATERIAL_FAMILY,
     MATERIALS,
     OBJECT_GROUPS,
+    OBJECT_KINDS,
     PARTICLES,
     PATTERNS,
     ROOM_GROUPS,
@@ -52,6 +54,8 @@ logger = logging.getLogger(__name__)
 EXACT = 1.0
 SYNONYM = 0.85
 FUZZY = 0.7
+KIND = 0.8
+"""Weight of an object named by its kind ("device" for a coffee machine, ``OBJECT_KINDS``)."""
 WEAK = 0.5
 SOFT = 0.5
 
@@ -272,12 +276,32 @@ class GraphIndex:
                     for oid, w in objs.items():
                         slot = synonyms.setdefault(other, {})
                         slot[oid] = max(slot.get(oid, 0.0), SYNONYM * w)
+        for kind, members in OBJECT_KINDS.items():
+            kind_key = name_key(kind)
+            if kind_key in exact or kind_key in synonyms:
+                continue
+            slot = {}
+            for member in members:
+                for oid, w in exact.get(name_key(member), {}).items():
+                    slot[oid] = max(slot.get(oid, 0.0), KIND * w)
+            if slot:
+                synonyms[kind_key] = slot
         self.object_keys = {**synonyms, **exact}
         self.weak_object_keys = {k: v for k, v in weak.items() if k not in self.object_keys}
 
     def _build_events(self) -> None:
         doc_ids: dict[tuple[str, ...], int] = {}
         graph = self.graph
+        # a room's name inside a summary ("to the coffee room") is a place, not an activity:
+        # its words must not make the event match "coffee"
+        names = sorted(
+            (r.name for r in graph.rooms.values() if len(r.name.split()) > 1), key=len, reverse=True
+        )
+        room_names = (
+            re.compile("|".join(r"\b" + re.escape(n) + r"\b" for n in names), re.IGNORECASE)
+            if names
+            else None
+        )
         for event in graph.events.values():
             roles = sorted(e.role for e in graph.edges_of_event(event.id) if e.role)
             key = (event.summary, *roles)
@@ -285,7 +309,8 @@ class GraphIndex:
             if doc is None:
                 doc = len(self.docs)
                 doc_ids[key] = doc
-                lemmas = text_lemmas(event.summary).union(*(text_lemmas(r) for r in roles))
+                summary = room_names.sub(" ", event.summary) if room_names else event.summary
+                lemmas = text_lemmas(summary).union(*(text_lemmas(r) for r in roles))
                 self.docs.append(lemmas)
                 self.doc_texts.append(" ".join((event.summary, *roles)))
                 self.events_of_doc.append([])

@@ -38,6 +38,7 @@ from eggraph.reason.offline.lexicon import (
     LIGHT_VERBS,
     MATERIALS,
     NEGATIONS,
+    PARTICLES,
     SCAFFOLD,
     STATE_CHANGE_VERBS,
     STATE_WORDS,
@@ -435,6 +436,10 @@ class Analyzer:
         skip = len(tokens) - len(body)
         for i in range(skip):
             used[i] = True
+        for i in range(skip, len(tokens) - 1):
+            after = tokens[i + 2].text if i + 2 < len(tokens) else ""
+            if tokens[i].text == "up" and tokens[i + 1].text == "to" and after in _IDIOM_END:
+                used[i] = used[i + 1] = True  # "what was I up to?": doing, not an "up" event
         focus_info: dict[str, object] = {}
         focus, default_modality = _detect_focus(body, focus_info, yesno)
         wh_word = focus_info.get("wh_at")
@@ -822,6 +827,18 @@ class Analyzer:
         ):
             # "what laptop did someone use ...": a class right after the wh-word is the answer
             a.focus, a.modality = Focus.OBJECT, Modality.NODE
+        if (
+            a.focus is Focus.LOCATION
+            and a.target is not None
+            and not a.target.generic
+            and main.concepts
+            and not main.rooms
+            and a.anchor is None
+            and all(c.alternatives[0][0] <= MOTION | PARTICLES for c in main.concepts)
+        ):
+            # "where has the bottle ended up?", "where did the mug go?": where it came to be
+            main.concepts = []
+            a.copula = True
         if a.focus is Focus.LOCATION and a.target is None:
             a.focus = Focus.ROOM
         if a.focus is Focus.ROOM and a.target is not None and a.copula and not main.concepts:
@@ -1226,6 +1243,9 @@ def _focus_of(words: list[str], lemmas: list[str], info: dict[str, object]) -> F
     if w0 == "what" and _does_something(words[wh + 1 :], lemmas[wh + 1 :]):
         # "what did I do ...", "what was the person doing", not "what did I drink from"
         return Focus.ACTIVITY
+    up_to = next((i for i, w in enumerate(rest[:-1]) if w == "up" and rest[i + 1] == "to"), None)
+    if up_to is not None and (up_to + 2 == len(rest) or rest[up_to + 2] in _IDIOM_END):
+        return Focus.ACTIVITY  # "what was the person up to at 9:20?"
     if (
         rest_text.startswith(" happened ")
         or rest_text.startswith(" was happening ")
@@ -1263,6 +1283,12 @@ _FRAGMENT_FOCI: dict[str, Focus] = {
     "date": Focus.TIME,
 }
 """Nouns that say what a verbless fragment asks for: "phone location", "colour of the mug"."""
+_IDIOM_END = frozenset(["", "?", ".", "!", ",", "at", "on", "in", "this", "yesterday", "today"])
+"""What may follow the idiom "up to" (doing) rather than a bound ("up to 10 am")."""
+_TIME_STARTERS = frozenset(
+    ["right", "now", "currently", "today", "yesterday", "this", "at", "on", "last", "earlier"]
+)
+"""Words that open a time expression: "laptop state right now" still ends in its focus noun."""
 _FRAGMENT_PREDICATES = frozenset(["in", "inside", "at", "on", "near", "under", "by", "still"])
 
 
@@ -1287,15 +1313,20 @@ def _fragment_focus(words: list[str], lemmas: list[str], info: dict[str, object]
         info["wh_at"] = 0
         return Focus.OBJECT
     for i, word in enumerate(words[:-1]):
-        if word in ("number", "count") and words[i + 1] == "of":
+        if word in ("number", "count", "tally") and words[i + 1] == "of":
             info["wh_at"] = i + 1
             if i + 2 < len(words) and words[i + 2] in ("times", "occasions", "events"):
                 info["count_of"] = "events"
             return Focus.COUNT
+        if word == "time" and words[i + 1] == "since":
+            return Focus.SINCE
+    if {"start", "begin", "beginning"} & set(words) and {"end", "finish"} & set(words):
+        return Focus.INTERVAL  # "start and end of the tea making"
     named = [
         _FRAGMENT_FOCI[w]
         for i, w in enumerate(words)
-        if w in _FRAGMENT_FOCI and (i == len(words) - 1 or words[i + 1] == "of")
+        if w in _FRAGMENT_FOCI
+        and (i == len(words) - 1 or words[i + 1] == "of" or words[i + 1] in _TIME_STARTERS)
     ]
     if named:
         focus = next((f for f in named if f is not Focus.TIME), named[0])
@@ -1386,6 +1417,8 @@ def _find_relation(
                 continue
             if key == ("when",) and (first_wh is None or i == first_wh):
                 continue
+            if key == ("since",) and focus is Focus.SINCE:
+                continue  # "how long since I made coffee": the occasion itself, not an anchor
             if i + size < n and tokens[i + size].text in _WH:
                 continue  # "during which time ...", "after what ...": part of the wh-phrase
             if key == ("after",) and i > 0 and tokens[i - 1].lemma in _PHRASAL_AFTER:

@@ -605,6 +605,39 @@ OBJECT_GROUPS: tuple[frozenset[str], ...] = tuple(
 )
 """Names for the same kind of object. "cup" finds a graph's mugs when no object is a cup."""
 
+_DEVICES = (
+    "coffee machine|kettle|laptop|computer|phone|smartphone|tablet|tv|television|monitor|"
+    "microwave|fridge|refrigerator|toaster|printer|lamp|charger|headphones|keyboard|mouse|"
+    "remote|oven|dishwasher|speaker|camera|fan|heater|radio|console|router|blender|vacuum"
+)
+_CONTAINERS = (
+    "mug|cup|teacup|bottle|water bottle|glass|tumbler|flask|thermos|bowl|jar|box|lunch box|"
+    "can|jug|pitcher|pot|kettle|basket|bin|bag|tin|carton|tupperware"
+)
+OBJECT_KINDS: dict[str, frozenset[str]] = {
+    kind: frozenset(members.split("|"))
+    for kinds, members in (
+        ("device|appliance|gadget|electronics|electronic device|machine", _DEVICES),
+        ("container|vessel|receptacle", _CONTAINERS),
+        ("drinkware|drinking vessel", "mug|cup|teacup|glass|bottle|water bottle|tumbler|flask"),
+        ("crockery|tableware|dishware|dishes", "plate|bowl|mug|cup|teacup|glass|saucer"),
+        (
+            "furniture",
+            "table|chair|desk|sofa|couch|shelf|bed|cabinet|counter|stool|bench|cupboard|"
+            "drawer|wardrobe|armchair",
+        ),
+        ("stationery", "notebook|notepad|pen|pencil|marker|paper|folder|stapler"),
+        (
+            "utensil|kitchenware|kitchen utensil",
+            "spoon|fork|knife|pan|pot|kettle|sponge|spatula|ladle|whisk|cutting board",
+        ),
+        ("cleaning supply|cleaning tool", "sponge|brush|cloth|towel|soap|dish soap|mop|broom"),
+    )
+    for kind in kinds.split("|")
+}
+"""Words for a kind of object, one-way: "which device" finds the graph's coffee machine and
+laptop (when no object is called a device), but a "device" is never what "laptop" means."""
+
 ACTIVITY_GROUPS: tuple[frozenset[str], ...] = tuple(
     frozenset(group.split("|"))
     for group in (

@@ -313,7 +313,7 @@ def parse_time(text: str, now: int, tz: str) -> TimeExpr:
         tod_lo, tod_hi = lo_min, hi_min
     for m in scan.find(
         r"\b(before|until|till|til|by|prior\s+to|earlier\s+than|up\s+to|after|since|later\s+than|"
-        r"from)\s+(?:" + _CLOCK + r"|" + _PART_RE + r"|(\d{1,2})(?![\d:]))"
+        r"from)\s+(?!at\b)(?:" + _CLOCK + r"|" + _PART_RE + r"|(\d{1,2})(?![\d:]))"
     ):
         word = m.group(1)
         upper = word.startswith(_UPPER_BOUND_WORDS)
