@@ -190,6 +190,47 @@ CASES: list[tuple[str, Modality | None, Modality, Any]] = [
     ("How long did I spend cooking dinner?", None, D, UNANSWERABLE),
 ]
 
+HELD_OUT: list[tuple[str, Modality | None, Modality, Any]] = [
+    ("kettle?", None, T, "coffee room"),
+    ("laptop state right now", None, T, "closed"),
+    ("Did anyone use the tumbler for tea?", None, B, True),
+    ("Was anything carried this morning?", None, B, True),
+    ("Has the sponge been used since Tuesday?", None, B, False),
+    ("The red mug — was it ever filled with tea?", None, B, False),
+    ("How many mugs got washed?", None, T, "1"),
+    ("Tally of coffee brews on Tuesday?", None, T, "1"),
+    ("Which device was used to brew coffee?", None, N, ["coffee_machine_0"]),
+    ("What did I sip from on Tuesday?", None, N, ["blue_mug_1"]),
+    ("What got refilled with water today?", None, N, ["steel_bottle_0"]),
+    ("When did the notebook last get used?", None, P, "2025-07-16 08:45:00"),
+    ("What time was the blue mug set down on the counter?", None, P, "2025-07-15 13:10:00"),
+    (
+        "During which interval was the laptop used on Monday?",
+        None,
+        IV,
+        ["2025-07-14 09:10:00", "2025-07-14 09:40:00"],
+    ),
+    ("Start and end of the tea making?", None, IV, ["2025-07-15 09:00:00", "2025-07-15 09:08:00"]),
+    ("How long was the red mug in the office on Monday?", None, D, 10020.0),
+    ("How many minutes did washing the red mug take?", None, D, 1200.0),
+    ("Time since the last coffee?", None, D, 12600.0),
+    ("Where exactly did the phone call happen?", None, X, [10.5, 0.2, 0.75]),
+    ("Position of the kettle", None, X, [1.0, 0.5, 0.9]),
+    (
+        "What was the person up to at 9:20 on Monday?",
+        None,
+        T,
+        "The person sits at the office table and types on the laptop while sipping from the red mug.",
+    ),
+    ("What happened right after the tea?", None, T, "The person works on the laptop."),
+    ("Kettle colour?", None, T, "white"),
+    ("Where was the blue mug at noon yesterday?", None, T, "coffee room"),
+    ("Where has the steel bottle ended up?", None, T, "coffee room"),
+    ("Where did I get the glass bottle from?", None, T, "office"),
+]
+"""A second batch, written after the fixes prompted by ``CASES`` and scored once before any
+further change (19/26 right), so that those fixes are measured on questions they never saw."""
+
 XFAIL: dict[str, str] = {
     "Coffee — which cup did they use for it most?": (
         "the summaries name coffee in two events of each mug; the gold also counts the Monday "
@@ -215,6 +256,17 @@ FIRST_RUN: dict[str, tuple[int, int]] = {
 }
 """The record: right answers per modality when these questions first met the reasoner (47/81),
 before any fix. This is the honest generalisation measure; the fixes were made afterwards."""
+
+HELD_OUT_FIRST_RUN: dict[str, tuple[int, int]] = {
+    "binary": (4, 4),
+    "text": (6, 10),
+    "node": (2, 3),
+    "time_point": (2, 2),
+    "time_interval": (1, 2),
+    "duration": (2, 3),
+    "position": (2, 2),
+}
+"""The held-out batch's first score per modality (19/26), after the fixes for ``CASES``."""
 
 
 def _score(
@@ -244,7 +296,7 @@ def _params() -> list[Any]:
             if case[0] in XFAIL
             else [],
         )
-        for case in CASES
+        for case in [*CASES, *HELD_OUT]
     ]
 
 
@@ -260,18 +312,19 @@ def test_audit_set_covers_every_modality() -> None:
     """The set exercises all seven modalities with at least sixty questions; xfails are real."""
     assert len(CASES) >= 60
     assert {c[2] for c in CASES} == set(Modality)
-    assert set(XFAIL) <= {c[0] for c in CASES}
+    assert set(XFAIL) <= {c[0] for c in [*CASES, *HELD_OUT]}
 
 
 def test_first_run_record_matches_the_set() -> None:
     """The recorded first-run score counts exactly the questions of each modality."""
     for modality in Modality:
         assert FIRST_RUN[modality.value][1] == sum(c[2] is modality for c in CASES)
+        assert HELD_OUT_FIRST_RUN[modality.value][1] == sum(c[2] is modality for c in HELD_OUT)
 
 
 def test_explanations_are_clean_sentences(memory: Memory) -> None:
     """An explanation ends in a full stop right after a word or citation, never in " ."."""
-    for question, given, _, _ in CASES:
+    for question, given, _, _ in [*CASES, *HELD_OUT]:
         explanation = memory.ask(question, modality=given, now=NOW).explanation
         assert not explanation.endswith(" ."), (question, explanation)
         assert "[" not in explanation, (question, explanation)
