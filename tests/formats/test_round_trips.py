@@ -11,7 +11,7 @@ from hypothesis import given, settings
 import eggraph
 from eggraph.errors import FormatError
 from eggraph.formats.native import graph_to_native
-from eggraph.graph import EventGroundingGraph
+from eggraph.graph import EventGroundingGraph, ObservationPose, Pose
 from tests.graph.random_graphs import graphs, make_graph
 
 
@@ -72,16 +72,64 @@ def test_reference_times_do_not_depend_on_the_machine_timezone(
         ('{"format": "eggraph", "version": 1, "rooms": [', "malformed or truncated JSON"),
         ('{"format": "eggraph", "version": 99}', "unknown format version 99"),
         (
-            '{"format": "eggraph", "version": 1, "objects": [{"id": 1, "name": "a"}]}',
-            "objects[0]: missing key 'object_class'",
+            '{"format": "eggraph", "version": 1, "objects": {"id": [1], "name": ["a"]}}',
+            "objects: missing column 'object_class'",
         ),
         (
-            '{"format": "eggraph", "version": 1, "event_edges": [{"id": 0, "event": 5, "node": 6}]}',
-            "event_edges[0]",
+            '{"format": "eggraph", "version": 1, "event_edges": {"id": [0], "event": [5], "node": [6]}}',
+            "event_edges[0].event: event edge names unknown event 5",
         ),
         (
-            '{"format": "eggraph", "version": 1, "events": [{"id": 0, "start": 9, "end": 3}]}',
-            "ends (3) before it starts (9)",
+            '{"format": "eggraph", "version": 1, "events": {"id": [0], "start": [9], "end": [3]}}',
+            "events[0].end: event ends (3) before it starts (9)",
+        ),
+        (
+            '{"format": "eggraph", "version": 1, "events": {"id": [0, 1], "start": [1, "x"], '
+            '"end": [3, 4]}}',
+            "events[1].start: bad value",
+        ),
+        (
+            '{"format": "eggraph", "version": 1, "events": {"id": [0, 1], "start": [1], "end": [3]}}',
+            "events.start: 1 values for 2 rows",
+        ),
+        (
+            '{"format": "eggraph", "version": 1, "rooms": {"id": [4], "name": ["a"]}, '
+            '"objects": {"id": [5, 4], "name": ["b", "c"], "object_class": ["mug", "mug"]}}',
+            "objects[1].id: node id 4 is already used",
+        ),
+        (
+            '{"format": "eggraph", "version": 1, "objects": {"id": [1, 2], "name": ["b", "b"], '
+            '"object_class": ["mug", "mug"]}}',
+            "objects[1].name: object 'b' already exists",
+        ),
+        (
+            '{"format": "eggraph", "version": 1, "rooms": {"id": [0], "name": ["a"]}, '
+            '"spatial_edges": {"id": [0], "parent": [0], "child": [7], "start": [0]}}',
+            "spatial_edges[0].child: spatial edge names unknown node 7",
+        ),
+        (
+            '{"format": "eggraph", "version": 1, "rooms": {"id": [0], "name": ["a"]}, '
+            '"objects": {"id": [1], "name": ["b"], "object_class": ["mug"]}, '
+            '"spatial_edges": {"id": [3], "parent": [0], "child": [1], "start": [0]}, '
+            '"event_edges": {"id": [3], "event": [1], "node": [0]}}',
+            "event_edges[0].event: event edge names unknown event 1",
+        ),
+        (
+            '{"format": "eggraph", "version": 1, "rooms": {"id": [0], "name": ["a"]}, '
+            '"events": {"id": [1], "start": [0], "end": [0]}, '
+            '"spatial_edges": {"id": [3], "parent": [0], "child": [0], "start": [0]}, '
+            '"event_edges": {"id": [3], "event": [1], "node": [0]}}',
+            "event_edges[0].id: edge id 3 is already used",
+        ),
+        (
+            '{"format": "eggraph", "version": 1, "events": {"id": [0], "start": [0], "end": [0], '
+            '"poses": [2], "pose_t": [0], "pose_camera": [0, 0, 0, 0, 0, 0, 1]}}',
+            "events.pose_t: 1 values for 2 rows",
+        ),
+        (
+            '{"format": "eggraph", "version": 1, "events": {"id": [0], "start": [0], "end": [0], '
+            '"position": [1, null, 2]}}',
+            "events[0].position: expected [x, y, z] or three nulls",
         ),
         ('{"hello": 1}', "not a graph file"),
     ],
@@ -117,3 +165,41 @@ def test_save_is_atomic_and_leaves_the_old_file_on_failure(
         eggraph.save(make_graph(2, events=20), path)
     assert path.read_text() == before
     assert [p.name for p in tmp_path.iterdir()] == ["g.json"]
+
+
+def test_native_round_trip_keeps_sparse_and_optional_fields(tmp_path: Path) -> None:
+    graph = EventGroundingGraph("Europe/Helsinki")
+    graph.attributes["ingested"] = {"events": {"abc": 1}}
+    kitchen = graph.add_room(
+        "kitchen", (1.0, 2.0, 0.0), bounds=((0.0, 0.0, 0.0), (4.0, 4.0, 3.0)), layer="room"
+    )
+    graph.add_room("hall", attributes={"observed_poses": 3})
+    mug = graph.add_object("mug_0", "mug", "a red mug", attributes={"appearance": [0.5]})
+    mug.add_position(20, (1.0, 1.0, 0.8))
+    mug.add_position(10, (0.5, 1.0, 0.8))  # out of order: the history stays sorted
+    mug.add_state(15, "full")
+    cam, base = Pose((1.0, 2.0, 1.2), (0.0, 0.0, 0.7, 0.7)), Pose((1.0, 2.0, 0.0))
+    graph.add_event(
+        10,
+        30,
+        "poured",
+        room=kitchen.id,
+        roles={mug.id: "poured into"},
+        poses=[ObservationPose(10, cam, base), ObservationPose(30, cam)],
+        position=(9.0, 9.0, 9.0),  # not the poses' mean
+        attributes={"source": "test"},
+    )
+    graph.add_event(40, 40, "seen")  # no room, no poses, no position
+    edge = graph.add_spatial_edge(kitchen.id, mug.id, 10)
+    graph.add_spatial_edge(kitchen.id, mug.id, 50, relation="near")
+    graph.close_spatial_edge(edge.id, 45)
+    graph.add_event_edge(graph.events_in_order()[1], mug.id, "late edge", id=99)
+    graph.add_event_edge(graph.events_in_order()[0], kitchen.id, "early id", id=50)
+    path = tmp_path / "g.json"
+    eggraph.save(graph, path)
+    again = eggraph.load(path)
+    assert native_doc(again) == native_doc(graph)
+    assert [p.t for p in again.object_named("mug_0").positions] == [10, 20]
+    assert not again.events[graph.events_in_order()[1]].has_attributes
+    assert dict(again.event_edges.items()) == dict(graph.event_edges.items())
+    assert again.event_edges[99].role == "late edge"

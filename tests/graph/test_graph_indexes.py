@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import re
+
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
@@ -95,3 +97,65 @@ def test_wall_clock_text_round_trips_in_the_scene_timezone() -> None:
     assert format_wall(ns, "UTC") == "2025-07-21 12:30:00"
     with pytest.raises(EggError, match="unknown IANA timezone"):
         EventGroundingGraph("Mars/Olympus")
+
+
+def test_event_edges_read_like_a_dict_of_every_event_edge() -> None:
+    graph = EventGroundingGraph()
+    room = graph.add_room("office")
+    mug, cup = graph.add_object("mug_0", "mug"), graph.add_object("cup_0", "cup")
+    first = graph.add_event(0, 1, "x", room=room.id, roles={mug.id: "used"})
+    late = graph.add_event_edge(first.id, cup.id, "moved", id=40)
+    expected = {e.id: e for e in graph.edges_of_event(first.id)}
+    assert dict(graph.event_edges) == expected and len(graph.event_edges) == 3
+    assert graph.event_edges[40] is late and 40 in graph.event_edges and 39 not in graph.event_edges
+    # the id index, built by the lookups above, follows later additions
+    second = graph.add_event(2, 3, "y", roles={cup.id: "used"})
+    (added,) = graph.edges_of_event(second.id)
+    assert graph.event_edges[added.id] is added and added.id == 41
+    assert graph.event_edges == {**expected, added.id: added}
+    assert added in graph.event_edges.values()
+    with pytest.raises(GraphError, match="edge id 40 is already used"):
+        graph.add_event_edge(second.id, mug.id, id=40)
+    with pytest.raises(GraphError, match="edge id 1 is already used"):
+        graph.add_spatial_edge(room.id, mug.id, 0, id=1)
+
+
+def test_add_records_checks_like_add_and_leaves_the_graph_unchanged_on_failure() -> None:
+    source = EventGroundingGraph()
+    room = source.add_room("office")
+    mug = source.add_object("mug_0", "mug")
+    late = source.add_event(50, 60, "late", room=room.id, roles={mug.id: "used"})
+    early = source.add_event(10, 20, "early", room=room.id)
+    inclusion = source.add_spatial_edge(room.id, mug.id, 10)
+    edges = [e for ev in (late, early) for e in source.edges_of_event(ev.id)]
+
+    graph = EventGroundingGraph()
+    graph.add_records(
+        rooms=[room],
+        objects=[mug],
+        events=[late, early],
+        spatial_edges=[inclusion],
+        event_edges=edges,
+    )
+    assert graph.events_in_order() == [early.id, late.id]
+    assert list(graph.events_within(0, 30)) == [early.id]
+    assert graph.events_of(mug.id) == [late.id] and graph.events_in_room(room.id) == [
+        late.id,
+        early.id,
+    ]
+    assert graph.add_object("cup_0", "cup").id == early.id + 1  # ids go on after the records'
+    assert graph.add_event_edge(early.id, mug.id).id == inclusion.id + 1
+
+    empty = EventGroundingGraph()
+    bad = source.add_event(5, 6, "bad")
+    bad.end = 1
+    for records, message in (
+        ({"rooms": [room, room]}, "rooms[1].id: node id"),
+        ({"objects": [mug], "events": [bad]}, "events[0].end: event ends (1) before"),
+        ({"events": [late]}, "events[0].room: event room"),
+        ({"rooms": [room], "spatial_edges": [inclusion]}, "spatial_edges[0].child: spatial edge"),
+        ({"rooms": [room], "objects": [mug], "event_edges": edges}, "event_edges[0].event"),
+    ):
+        with pytest.raises(GraphError, match=re.escape(message)):
+            empty.add_records(**records)
+        assert not empty.rooms and not empty.objects and not empty.events

@@ -18,8 +18,10 @@ which cost ~130-170 B per event at three edges an event — most of the headroom
 from __future__ import annotations
 
 from bisect import bisect_left, bisect_right
-from collections.abc import ItemsView, Iterable, Iterator, Mapping, ValuesView
+from collections.abc import Callable, ItemsView, Iterable, Iterator, Mapping, Sequence, ValuesView
+from collections.abc import Set as AbstractSet
 from itertools import chain
+from operator import attrgetter
 from typing import Any
 
 from eggraph.clock import zone
@@ -52,10 +54,10 @@ class EventEdgeTable(Mapping[int, EventEdge]):
         self._count = 0
         self._index: dict[int, EventEdge] | None = None
 
-    def _added(self, edge: EventEdge) -> None:
-        self._count += 1
+    def _added(self, edges: Sequence[EventEdge]) -> None:
+        self._count += len(edges)
         if self._index is not None:
-            self._index[edge.id] = edge
+            self._index.update((e.id, e) for e in edges)
 
     def _ids(self) -> dict[int, EventEdge]:
         if self._index is None:
@@ -228,12 +230,7 @@ class EventGroundingGraph:
                 raise GraphError(f"event object {obj} is not an object node", field="roles")
         pose_tuple = tuple(poses)
         if position is None and pose_tuple:
-            n = len(pose_tuple)
-            position = (
-                sum(p.camera.position[0] for p in pose_tuple) / n,
-                sum(p.camera.position[1] for p in pose_tuple) / n,
-                sum(p.camera.position[2] for p in pose_tuple) / n,
-            )
+            position = _mean_camera_position(pose_tuple)
         event = EventNode(
             self._take_node_id(id),
             int(start),
@@ -251,6 +248,115 @@ class EventGroundingGraph:
         for obj, role in (roles or {}).items():
             self.add_event_edge(event.id, obj, role)
         return event
+
+    def add_records(
+        self,
+        *,
+        rooms: Sequence[RoomNode] = (),
+        objects: Sequence[ObjectNode] = (),
+        events: Sequence[EventNode] = (),
+        spatial_edges: Sequence[SpatialEdge] = (),
+        event_edges: Sequence[EventEdge] = (),
+    ) -> None:
+        """Add whole tables of records that carry their ids: a reader restoring a file.
+
+        Each check the ``add_*`` methods make (unique ids and names, known endpoints, end >=
+        start) is made here over whole tables with set operations rather than per call, which
+        is what lets a 10^5-event file load within the issue's 2 s. An event without a position
+        gets its poses' mean camera position, as in ``add_event``; a location edge is not made
+        for it (the tables list every event edge). A failed check raises ``GraphError`` naming
+        the table row (``events[3].end``) and leaves the graph unchanged.
+        """
+        node_tables = (("rooms", rooms), ("objects", objects), ("events", events))
+        node_ids = [n.id for _, table in node_tables for n in table]
+        unique = set(node_ids)
+        if len(unique) != len(node_ids) or not all(
+            unique.isdisjoint(table) for table in (self.rooms, self.objects, self.events)
+        ):
+            seen = {i for i in node_ids if self.has_node(i)}
+            for name, table in node_tables:
+                _check_new(table, "id", seen, name, "node id {} is already used")
+        for name, table, names, what in (
+            ("rooms", rooms, self._room_names, "room"),
+            ("objects", objects, self._object_names, "object"),
+        ):
+            new_names = {n.name for n in table}
+            if len(new_names) != len(table) or not new_names.isdisjoint(names):
+                _check_new(table, "name", set(names), name, what + " {!r} already exists")
+        room_ids = set(self.rooms).union(r.id for r in rooms)
+        spatial_ids = room_ids.union(self.objects, (o.id for o in objects))
+        event_ids = set(self.events).union(e.id for e in events)
+        _check_rows(
+            events,
+            lambda e: e.end < e.start,
+            "events",
+            "end",
+            lambda e: f"event ends ({e.end}) before it starts ({e.start})",
+        )
+        _check_known(
+            events, "room", room_ids | {None}, "events", "event room {} is not a room node"
+        )
+        for end in ("parent", "child"):
+            _check_known(
+                spatial_edges,
+                end,
+                spatial_ids,
+                "spatial_edges",
+                "spatial edge names unknown node {}",
+            )
+        _check_rows(
+            spatial_edges,
+            lambda s: s.end is not None and s.end < s.start,
+            "spatial_edges",
+            "end",
+            lambda s: f"spatial edge ends ({s.end}) before it starts ({s.start})",
+        )
+        _check_known(
+            event_edges, "event", event_ids, "event_edges", "event edge names unknown event {}"
+        )
+        _check_known(
+            event_edges,
+            "node",
+            spatial_ids,
+            "event_edges",
+            "event edge names unknown spatial node {}",
+        )
+        edge_ids = [e.id for e in spatial_edges] + [e.id for e in event_edges]
+        unique = set(edge_ids)
+        if len(unique) != len(edge_ids) or not all(
+            unique.isdisjoint(table) for table in (self.spatial_edges, self.event_edges)
+        ):
+            seen = {i for i in edge_ids if i in self.spatial_edges or i in self.event_edges}
+            for name, edges in (("spatial_edges", spatial_edges), ("event_edges", event_edges)):
+                _check_new(edges, "id", seen, name, "edge id {} is already used")
+
+        if node_ids:
+            self._next_node_id = max(self._next_node_id, max(node_ids) + 1)
+        if edge_ids:
+            self._next_edge_id = max(self._next_edge_id, max(edge_ids) + 1)
+        for room in rooms:
+            self.rooms[room.id] = room
+            self._room_names[room.name] = room.id
+        for obj in objects:
+            self.objects[obj.id] = obj
+            self._object_names[obj.name] = obj.id
+        for event in events:
+            if event.position is None and event.poses:
+                event.position = _mean_camera_position(event.poses)
+            self.events[event.id] = event
+        # A stable sort by start of (old order, then new events) is the order one bisect_right
+        # insertion per event would give.
+        order = sorted([*map(self.events.__getitem__, self._start_order), *events], key=_start)
+        self._starts = list(map(_start, order))
+        self._start_order = list(map(_id, order))
+        self._longest = max([self._longest, *(e.end - e.start for e in events)])
+        for inclusion in spatial_edges:
+            self._store_spatial_edge(inclusion)
+        by_event, by_node = self._edges_of_event, self._edges_of_node
+        for edge in event_edges:
+            by_event.setdefault(edge.event, []).append(edge)
+            by_node.setdefault(edge.node, []).append(edge)
+        self.event_edges._added(event_edges)
 
     def _index_event(self, event: EventNode) -> None:
         if not self._starts or self._starts[-1] <= event.start:
@@ -279,7 +385,7 @@ class EventGroundingGraph:
         edge = EventEdge(self._take_edge_id(id), event, node, role, kind)
         self._edges_of_event.setdefault(event, []).append(edge)
         self._edges_of_node.setdefault(node, []).append(edge)
-        self.event_edges._added(edge)
+        self.event_edges._added((edge,))
         return edge
 
     def add_spatial_edge(
@@ -456,3 +562,55 @@ class EventGroundingGraph:
             f"{len(self.events)} events, {len(self.spatial_edges)} spatial edges, "
             f"{len(self.event_edges)} event edges, timezone={self.timezone!r})"
         )
+
+
+def _mean_camera_position(poses: Sequence[ObservationPose]) -> Vec3:
+    """Return the mean camera position of ``poses``: an event's position (§V-A)."""
+    n = len(poses)
+    return (
+        sum(p.camera.position[0] for p in poses) / n,
+        sum(p.camera.position[1] for p in poses) / n,
+        sum(p.camera.position[2] for p in poses) / n,
+    )
+
+
+_start = attrgetter("start")
+_id = attrgetter("id")
+
+
+def _check_new(rows: Sequence[Any], field: str, seen: set[Any], table: str, message: str) -> None:
+    """Raise ``GraphError`` at the first row whose ``field`` is in ``seen`` or repeats a row."""
+    for i, row in enumerate(rows):
+        value = getattr(row, field)
+        if value in seen:
+            raise GraphError(message.format(value), field=f"{table}[{i}].{field}")
+        seen.add(value)
+
+
+def _check_known(
+    rows: Sequence[Any], field: str, known: AbstractSet[int | None], table: str, message: str
+) -> None:
+    """Raise ``GraphError`` at the first row whose ``field`` is not in ``known``.
+
+    One set comparison answers the common all-known case; only a failure walks the rows.
+    """
+    if set(map(attrgetter(field), rows)) <= known:
+        return
+    for i, row in enumerate(rows):
+        value = getattr(row, field)
+        if value not in known:
+            where = f"{table}[{i}].{field}"
+            raise GraphError(message.format(value), field=where)
+
+
+def _check_rows(
+    rows: Sequence[Any],
+    bad: Callable[[Any], bool],
+    table: str,
+    field: str,
+    message: Callable[[Any], str],
+) -> None:
+    """Raise ``GraphError`` at the first row that is ``bad``."""
+    for i, row in enumerate(rows):
+        if bad(row):
+            raise GraphError(message(row), field=f"{table}[{i}].{field}")
