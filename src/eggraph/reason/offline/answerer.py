@@ -277,7 +277,7 @@ class _Solver:
         what = " ".join(p for p in parts if p) or "matching the question"
         return f"no event {what} was observed"
 
-    def state_changes(self) -> list[tuple[int, ObjectNode]]:
+    def state_changes(self, pool: set[int] | None = None) -> list[tuple[int, ObjectNode]]:
         """Return (time, object), oldest first, for each time an object the question names
         entered the state its verb says ("switched on", "opened"), in the window, up to now.
 
@@ -289,7 +289,8 @@ class _Solver:
             return []
         lo, hi = self.window() or (None, None)
         found: list[tuple[int, ObjectNode]] = []
-        for oid in sorted(self.target_ids() | self.landmark_ids()):
+        named = self.target_ids() | self.landmark_ids()
+        for oid in sorted(named if pool is None else pool):
             obj = self.graph.objects[oid]
             before: str | None = None
             for sample in obj.states:
@@ -336,6 +337,8 @@ class _Solver:
         """
         a = self.a
         exclude = self.place_ids()
+        if a.stranded is not None and (a.target is None or a.target.generic):
+            exclude |= self.landmark_ids()  # "what did I pour the milk into?": not the milk
         # "what did I boil water in?": with a real verb and no class, the object whose role
         # the verb describes ("boils the water"), not every object of the event
         by_role = (
@@ -379,6 +382,11 @@ class _Solver:
             pool = targets if targets else set(self.view.object_ids)
             r.because = "objects of the graph that match the description"
             return sorted(pool, key=lambda o: graph.objects[o].name)
+        if a.change is not None and not a.negated:
+            changes = self.state_changes(targets or set(graph.objects))
+            if changes:
+                r.because = self._cite_changes(changes, r)
+                return sorted({obj.id for _, obj in changes}, key=lambda o: graph.objects[o].name)
         events = self.events()
         used = self.objects_of(events)
         if a.negated:
@@ -719,6 +727,8 @@ class _Solver:
             t = self._last_seen(obj, self.moment())
             if t < 0:
                 raise _UnanswerableError(f"{obj.name} was never observed")
+        elif a.stranded == "from" and not a.main.rooms:
+            t = self._before_last_move(obj)  # "where did the book come from?"
         elif not a.copula and (a.main.concepts or a.main.light):
             events = [
                 e
@@ -763,6 +773,18 @@ class _Solver:
             r.because = (
                 f"event {_cite(event, self.tz)} is the last one of {obj.name} (node {obj.id})"
             )
+
+    def _before_last_move(self, obj: ObjectNode) -> int:
+        """Return an instant just before ``obj`` entered the last room it was in (up to the
+        question's moment): where it came from. An object that never moved came from its room.
+        """
+        limit = self.moment()
+        starts = sorted(
+            e.start
+            for e in self.graph.parent_edges(obj.id)
+            if e.parent in self.graph.rooms and e.start <= limit
+        )
+        return starts[-1] - 1 if len(starts) > 1 else limit
 
     def _carried_off(self, obj: ObjectNode, t: int) -> tuple[EventNode, str] | None:
         """Return the object's last event before ``t`` if it took the object out of view.
@@ -910,6 +932,9 @@ class _Solver:
             if t < 0:
                 raise _UnanswerableError(f"{obj.name} was never observed")
             r.nodes_used.append(obj.id)
+        elif changes := self.state_changes():
+            t = changes[0][0] if a.order == "first" else changes[-1][0]
+            self._cite_changes([c for c in changes if c[0] == t], r)
         else:
             events = self.events()
             if a.order is None:

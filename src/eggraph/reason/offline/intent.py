@@ -393,6 +393,7 @@ class Analysis:
     state: str | None = None
     change: str | None = None  # "when was it switched on": the state an object came to be in
     definite: bool = False  # the activity is a definite noun: "the refill", "that call"
+    stranded: str | None = None  # a preposition ending the question: "what did I pour it into?"
     copula: bool = False  # "where IS the mug", "is the mug in the kitchen"
     present: bool = False  # the copula is in the present tense: "where is", not "where was"
     endpoint: str = "start"  # which end of an occasion a time question asks for
@@ -502,6 +503,9 @@ class Analyzer:
         self._selectors(analysis, tokens, main_idx, words)
         analysis.change = _state_change(tokens, main_idx, copular=_copular(body, analysis))
         analysis.definite = _definite_activity(tokens, main_idx, main)
+        left = [t for i, t in enumerate(tokens) if t.kind != "punct" and not used[i]]
+        if left and left[-1].text in _STRANDABLE:
+            analysis.stranded = left[-1].text
         if focus_info.get("seen"):
             analysis.seen = True
             analysis.order = analysis.order or focus_info.get("order")  # type: ignore[assignment]
@@ -1000,7 +1004,17 @@ def _after_preposition(tokens: list[Token], first: int) -> bool:
 
 
 def _only_fillers(tokens: list[Token], lo: int, hi: int) -> bool:
-    fillers = _DETERMINERS | {"of", "different", "distinct", "unique", "separate", "kind", "type"}
+    fillers = _DETERMINERS | {
+        "of",
+        "different",
+        "distinct",
+        "unique",
+        "separate",
+        "kind",
+        "type",
+        "piece",
+        "sort",
+    }
     return (
         all(
             tokens[j].text in fillers
@@ -1122,6 +1136,15 @@ def _focus_of(words: list[str], lemmas: list[str], info: dict[str, object]) -> F
     fragment = _fragment_focus(words, lemmas, info) if wh is None else None
     if fragment is not None:
         return fragment
+    if (
+        wh is not None
+        and wh >= 2
+        and words[wh - 1] in ("during", "in", "at", "on", "for")
+        and words[wh - 2] in _FRAGMENT_FOCI
+        and words[0] not in _AUX
+    ):
+        # "period during which I read", "time at which ...": a relative clause on a focus noun
+        return _FRAGMENT_FOCI[words[wh - 2]]
     if wh is None and words and (words[0] in _DETERMINERS or words[0] in _HEAD_FILLERS):
         # a bare noun phrase ("the coordinates of the mug when last seen?") reads as "what is ..."
         focus = _focus_of(["what", "is", *words], ["what", "be", *lemmas], info)
@@ -1283,12 +1306,19 @@ _FRAGMENT_FOCI: dict[str, Focus] = {
     "date": Focus.TIME,
 }
 """Nouns that say what a verbless fragment asks for: "phone location", "colour of the mug"."""
+_STRANDABLE = frozenset(["from", "into", "in", "inside", "on", "onto", "with", "at", "to", "out"])
+"""Prepositions that may end a question, their object being what is asked for: "what did I
+pour the milk into?" wants the cup, not the milk it names."""
 _IDIOM_END = frozenset(["", "?", ".", "!", ",", "at", "on", "in", "this", "yesterday", "today"])
 """What may follow the idiom "up to" (doing) rather than a bound ("up to 10 am")."""
 _TIME_STARTERS = frozenset(
-    ["right", "now", "currently", "today", "yesterday", "this", "at", "on", "last", "earlier"]
+    [
+        *("right", "now", "currently", "today", "yesterday", "this", "at", "on", "last"),
+        *("earlier", "during", "when", "while", "in", "that", "which"),
+    ]
 )
-"""Words that open a time expression: "laptop state right now" still ends in its focus noun."""
+"""Words that open a time expression or a relative clause after a fragment's focus noun:
+"laptop state right now", "period during which I read" still name their focus."""
 _FRAGMENT_PREDICATES = frozenset(["in", "inside", "at", "on", "near", "under", "by", "still"])
 
 

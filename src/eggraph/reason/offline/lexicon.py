@@ -248,6 +248,7 @@ SCAFFOLD: frozenset[str] = frozenset(
         "kind",
         "sort",
         "bit",
+        "piece",
         "lot",
         "exactly",
         "approximately",
