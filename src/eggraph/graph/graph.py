@@ -565,8 +565,15 @@ class EventGroundingGraph:
 
 
 def _mean_camera_position(poses: Sequence[ObservationPose]) -> Vec3:
-    """Return the mean camera position of ``poses``: an event's position (§V-A)."""
+    """Return the mean camera position of ``poses``: an event's position (§V-A), as floats.
+
+    An event seen from one pose is at that pose's camera position: reusing its tuple saves a
+    tuple and three floats (136 B). A zero is left to the sum, which turns -0.0 into 0.0, so the
+    result is the very value the mean gives.
+    """
     n = len(poses)
+    if n == 1 and 0.0 not in poses[0].camera.position:
+        return vec3(poses[0].camera.position)
     return (
         sum(p.camera.position[0] for p in poses) / n,
         sum(p.camera.position[1] for p in poses) / n,
