@@ -337,13 +337,14 @@ class _Solver:
         """
         a = self.a
         exclude = self.place_ids()
-        if a.stranded is not None and (a.target is None or a.target.generic):
-            exclude |= self.landmark_ids()  # "what did I pour the milk into?": not the milk
-        # "what did I boil water in?": with a real verb and no class, the object whose role
-        # the verb describes ("boils the water"), not every object of the event
-        by_role = (
-            bool(a.main.concepts) and not a.main.light and (a.target is None or a.target.generic)
-        )
+        # A stranded preposition asks for one participant, the object of "in"/"into"/"with":
+        # not the objects the question names ("what did I pour the milk into?" is not the
+        # milk), and, with a real verb, the one whose role it describes ("what did I boil
+        # water in?": the kettle that "boils the water", not the mug of the same event).
+        stranded = a.stranded is not None and (a.target is None or a.target.generic)
+        if stranded:
+            exclude |= self.landmark_ids()
+        by_role = stranded and bool(a.main.concepts) and not a.main.light
         found = role_objects(self.index, [e.id for e in events], a.main, exclude, by_role=by_role)
         targets = self.target_ids()
         if a.target is not None and not a.target.generic:

@@ -621,7 +621,8 @@ OBJECT_KINDS: dict[str, frozenset[str]] = {
         ("device|appliance|gadget|electronics|electronic device|machine", _DEVICES),
         ("container|vessel|receptacle", _CONTAINERS),
         ("drinkware|drinking vessel", "mug|cup|teacup|glass|bottle|water bottle|tumbler|flask"),
-        ("crockery|tableware|dishware|dishes", "plate|bowl|mug|cup|teacup|glass|saucer"),
+        # not "dishes": "doing the dishes" is washing up, an activity
+        ("crockery|tableware|dishware", "plate|bowl|mug|cup|teacup|glass|saucer"),
         (
             "furniture",
             "table|chair|desk|sofa|couch|shelf|bed|cabinet|counter|stool|bench|cupboard|"
