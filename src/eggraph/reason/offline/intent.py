@@ -1133,30 +1133,23 @@ def _focus_of(words: list[str], lemmas: list[str], info: dict[str, object]) -> F
     if words and words[0] in _AUX and (wh is None or (wh > 0 and not _embedded_wh(words, wh))):
         # "did I make coffee ...?" unless the aux wraps an embedded wh-question
         return Focus.YESNO
-    fragment = _fragment_focus(words, lemmas, info) if wh is None else None
-    if fragment is not None:
-        return fragment
+    if wh is None:
+        if any(w in ("whether",) for w in words):
+            return Focus.YESNO
+        fragment = _fragment_focus(words, lemmas, info)
+        if fragment is not None:
+            return fragment
+        if "describe" in words or "appearance" in words:
+            return Focus.APPEARANCE
+        return Focus.ACTIVITY
     if (
-        wh is not None
-        and wh >= 2
+        wh >= 2
         and words[wh - 1] in ("during", "in", "at", "on", "for")
         and words[wh - 2] in _FRAGMENT_FOCI
         and words[0] not in _AUX
     ):
         # "period during which I read", "time at which ...": a relative clause on a focus noun
         return _FRAGMENT_FOCI[words[wh - 2]]
-    if wh is None and words and (words[0] in _DETERMINERS or words[0] in _HEAD_FILLERS):
-        # a bare noun phrase ("the coordinates of the mug when last seen?") reads as "what is ..."
-        focus = _focus_of(["what", "is", *words], ["what", "be", *lemmas], info)
-        if isinstance(info.get("wh_at"), int):
-            info["wh_at"] = max(0, int(info["wh_at"]) - 2)  # type: ignore[call-overload]
-        return focus
-    if wh is None:
-        if any(w in ("whether",) for w in words):
-            return Focus.YESNO
-        if "describe" in words or "appearance" in words:
-            return Focus.APPEARANCE
-        return Focus.ACTIVITY
     w0 = words[wh]
     rest = words[wh + 1 :]
     rest_text = " " + " ".join(rest) + " "
