@@ -503,9 +503,7 @@ class Analyzer:
         self._selectors(analysis, tokens, main_idx, words)
         analysis.change = _state_change(tokens, main_idx, copular=_copular(body, analysis))
         analysis.definite = _definite_activity(tokens, main_idx, main)
-        left = [t for i, t in enumerate(tokens) if t.kind != "punct" and not used[i]]
-        if left and left[-1].text in _STRANDABLE:
-            analysis.stranded = left[-1].text
+        analysis.stranded = _stranded(tokens, used)
         if focus_info.get("seen"):
             analysis.seen = True
             analysis.order = analysis.order or focus_info.get("order")  # type: ignore[assignment]
@@ -877,6 +875,22 @@ class Analyzer:
         ):
             # "what is the coffee machine doing now?": a thing's doing is its state
             a.focus = Focus.STATE
+
+
+def _stranded(tokens: list[Token], used: list[bool]) -> str | None:
+    """Return the preposition that ends the question, its object left out, if any.
+
+    "What did I pour the milk into?", "what did I sip from on Tuesday?" and "... from this
+    morning?" end in one: the time after it needs no preposition or brings its own. In
+    "... on 2025-07-22" or "... in the morning" the "on"/"in" governs the time instead.
+    """
+    left = [i for i, t in enumerate(tokens) if t.kind != "punct" and not used[i]]
+    if not left or tokens[left[-1]].text not in _STRANDABLE:
+        return None
+    i = left[-1]
+    nxt = tokens[i + 1] if i + 1 < len(tokens) else None
+    governs = nxt is not None and (nxt.kind in ("date", "clock", "num") or nxt.text in _TIME_NOUNS)
+    return None if governs and tokens[i].text in _TIME_PREPOSITIONS else tokens[i].text
 
 
 def _definite_activity(tokens: list[Token], idx: list[int], clause: Clause) -> bool:
@@ -1302,6 +1316,16 @@ _FRAGMENT_FOCI: dict[str, Focus] = {
 _STRANDABLE = frozenset(["from", "into", "in", "inside", "on", "onto", "with", "at", "to", "out"])
 """Prepositions that may end a question, their object being what is asked for: "what did I
 pour the milk into?" wants the cup, not the milk it names."""
+_TIME_PREPOSITIONS = frozenset(["on", "at", "in", "from", "to"])
+_TIME_NOUNS = frozenset(
+    [
+        *("monday", "tuesday", "wednesday", "thursday", "friday", "saturday", "sunday", "the"),
+        *("noon", "midday", "midnight", "morning", "afternoon", "evening", "night", "around"),
+        *("january", "february", "march", "april", "june", "july", "august", "september"),
+        *("october", "november", "december"),
+    ]
+)
+"""Words a time expression starts with when a preposition of time governs it ("on Monday")."""
 _IDIOM_END = frozenset(["", "?", ".", "!", ",", "at", "on", "in", "this", "yesterday", "today"])
 """What may follow the idiom "up to" (doing) rather than a bound ("up to 10 am")."""
 _TIME_STARTERS = frozenset(
