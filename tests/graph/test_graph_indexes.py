@@ -10,7 +10,7 @@ from hypothesis import strategies as st
 
 from eggraph.clock import format_wall, parse_wall
 from eggraph.errors import EggError, GraphError
-from eggraph.graph import EventGroundingGraph, ObservationPose, Pose
+from eggraph.graph import EventGroundingGraph, EventNode, ObservationPose, Pose
 from tests.graph.random_graphs import S, graphs
 
 BASE = 1_750_000_000 * S
@@ -130,10 +130,11 @@ def test_add_records_checks_like_add_and_leaves_the_graph_unchanged_on_failure()
     edges = [e for ev in (late, early) for e in source.edges_of_event(ev.id)]
 
     graph = EventGroundingGraph()
+    fresh = [EventNode(e.id, e.start, e.end, e.summary, e.room) for e in (late, early)]
     graph.add_records(
         rooms=[room],
         objects=[mug],
-        events=[late, early],
+        events=fresh,
         spatial_edges=[inclusion],
         event_edges=edges,
     )
@@ -147,12 +148,12 @@ def test_add_records_checks_like_add_and_leaves_the_graph_unchanged_on_failure()
     assert graph.add_event_edge(early.id, mug.id).id == inclusion.id + 1
 
     empty = EventGroundingGraph()
-    bad = source.add_event(5, 6, "bad")
-    bad.end = 1
+    bad = EventNode(99, 5, 1, "bad")
     for records, message in (
         ({"rooms": [room, room]}, "rooms[1].id: node id"),
         ({"objects": [mug], "events": [bad]}, "events[0].end: event ends (1) before"),
-        ({"events": [late]}, "events[0].room: event room"),
+        ({"events": [late]}, "events[0].id: event 2 already has edges"),
+        ({"events": [EventNode(7, 0, 1, "x", room.id)]}, "events[0].room: event room"),
         ({"rooms": [room], "spatial_edges": [inclusion]}, "spatial_edges[0].child: spatial edge"),
         ({"rooms": [room], "objects": [mug], "event_edges": edges}, "event_edges[0].event"),
     ):

@@ -9,10 +9,11 @@ the questions pruning and reasoning ask cheap at a robot's lifetime of events (1
 - event edges by event and by spatial node, spatial edges by parent and by child — O(k);
 - adding an event: O(log n) to find its place, append in the common in-order case.
 
-E^E is stored once, in the per-event edge lists the operators read; ``event_edges`` is a
-read-only mapping over them (``EventEdgeTable``) rather than a second, global id → edge dict,
-which cost ~130-170 B per event at three edges an event — most of the headroom under the issue's
-1 KB-per-event budget.
+E^E is stored once, in exact-size edge lists held by the events themselves (the lists the
+operators read), indexed again only by spatial node; ``event_edges`` is a read-only mapping over
+them (``EventEdgeTable``). A global id → edge dict (~130-170 B per event at three edges an
+event) and an event id → list dict (~80 B at 10^6 events, counting its resizes) would otherwise
+take most of the headroom under the issue's 1 KB-per-event budget.
 """
 
 from __future__ import annotations
@@ -42,15 +43,15 @@ Node = ObjectNode | RoomNode | EventNode
 
 
 class EventEdgeTable(Mapping[int, EventEdge]):
-    """E^E as a read-only id → edge mapping over the graph's per-event edge lists.
+    """E^E as a read-only id → edge mapping over the edge lists the graph's events hold.
 
     ``len``, ``values()`` and ``items()`` walk the lists (event by event, each in insertion
     order). Looking an edge up by id is rare (files restoring ids out of order, tests), so the
     id index behind ``[id]`` and ``in`` is built on first use and then kept up to date.
     """
 
-    def __init__(self, by_event: dict[int, list[EventEdge]]) -> None:
-        self._by_event = by_event
+    def __init__(self, events: dict[int, EventNode]) -> None:
+        self._events = events
         self._count = 0
         self._index: dict[int, EventEdge] | None = None
 
@@ -65,7 +66,7 @@ class EventEdgeTable(Mapping[int, EventEdge]):
         return self._index
 
     def _edges(self) -> Iterator[EventEdge]:
-        return chain.from_iterable(self._by_event.values())
+        return chain.from_iterable(e._edges for e in self._events.values() if e._edges)
 
     def __getitem__(self, edge_id: int) -> EventEdge:
         return self._ids()[edge_id]
@@ -132,8 +133,7 @@ class EventGroundingGraph:
         self._starts: list[int] = []
         self._start_order: list[int] = []
         self._longest = 0
-        self._edges_of_event: dict[int, list[EventEdge]] = {}
-        self.event_edges = EventEdgeTable(self._edges_of_event)
+        self.event_edges = EventEdgeTable(self.events)
         self._edges_of_node: dict[int, list[EventEdge]] = {}
         self._children: dict[int, list[SpatialEdge]] = {}
         self._parents: dict[int, list[SpatialEdge]] = {}
@@ -265,7 +265,8 @@ class EventGroundingGraph:
         is what lets a 10^5-event file load within the issue's 2 s. An event without a position
         gets its poses' mean camera position, as in ``add_event``; a location edge is not made
         for it (the tables list every event edge). A failed check raises ``GraphError`` naming
-        the table row (``events[3].end``) and leaves the graph unchanged.
+        the table row (``events[3].end``) and leaves the graph unchanged. The records become
+        the graph's own, so they must be fresh, not another graph's.
         """
         node_tables = (("rooms", rooms), ("objects", objects), ("events", events))
         node_ids = [n.id for _, table in node_tables for n in table]
@@ -286,6 +287,13 @@ class EventGroundingGraph:
         room_ids = set(self.rooms).union(r.id for r in rooms)
         spatial_ids = room_ids.union(self.objects, (o.id for o in objects))
         event_ids = set(self.events).union(e.id for e in events)
+        _check_rows(
+            events,
+            lambda e: e._edges is not None,
+            "events",
+            "id",
+            lambda e: f"event {e.id} already has edges: a record of another graph",
+        )
         _check_rows(
             events,
             lambda e: e.end < e.start,
@@ -352,9 +360,9 @@ class EventGroundingGraph:
         self._longest = max([self._longest, *(e.end - e.start for e in events)])
         for inclusion in spatial_edges:
             self._store_spatial_edge(inclusion)
-        by_event, by_node = self._edges_of_event, self._edges_of_node
+        by_node = self._edges_of_node
         for edge in event_edges:
-            by_event.setdefault(edge.event, []).append(edge)
+            self._link(edge)
             by_node.setdefault(edge.node, []).append(edge)
         self.event_edges._added(event_edges)
 
@@ -383,10 +391,16 @@ class EventGroundingGraph:
         if node not in self.objects and node not in self.rooms:
             raise GraphError(f"event edge names unknown spatial node {node}", field="to_object")
         edge = EventEdge(self._take_edge_id(id), event, node, role, kind)
-        self._edges_of_event.setdefault(event, []).append(edge)
+        self._link(edge)
         self._edges_of_node.setdefault(node, []).append(edge)
         self.event_edges._added((edge,))
         return edge
+
+    def _link(self, edge: EventEdge) -> None:
+        # A new exact-size list per edge: an event has a few edges, and a list grown by append
+        # (or built by unpacking) would reserve room for four or more.
+        event = self.events[edge.event]
+        event._edges = [edge] if event._edges is None else event._edges + [edge]  # noqa: RUF005
 
     def add_spatial_edge(
         self,
@@ -505,7 +519,8 @@ class EventGroundingGraph:
 
     def edges_of_event(self, event_id: int) -> list[EventEdge]:
         """Return the event edges of ``event_id`` (its objects' roles and its location)."""
-        return self._edges_of_event.get(event_id, [])
+        event = self.events.get(event_id)
+        return (event._edges or []) if event is not None else []
 
     def edges_of_node(self, node_id: int) -> list[EventEdge]:
         """Return the event edges that reach spatial node ``node_id``."""

@@ -148,7 +148,9 @@ class EventNode:
     ``position`` is their mean camera position (§V-A); ``summary`` is s_T; ``room`` is the id of
     the room it happened in (mirrored by a location event edge), or None. ``attributes`` holds
     free extra attributes; most events have none, so the dict is made on first use (an empty
-    dict per event is 64 B of the issue's 1 KB budget) — to a reader it is always a dict.
+    dict per event is 64 B of the issue's 1 KB budget) — to a reader it is always a dict. The
+    graph keeps the event's edges on it (``EventGroundingGraph.edges_of_event`` reads them), so a
+    record belongs to one graph.
     """
 
     id: int
@@ -159,6 +161,7 @@ class EventNode:
     poses: tuple[ObservationPose, ...] = ()
     position: Vec3 | None = None
     _attributes: dict[str, Any] | None = None
+    _edges: list[EventEdge] | None = field(default=None, repr=False)
 
     kind = "event"
 
