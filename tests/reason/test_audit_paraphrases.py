@@ -14,6 +14,7 @@ from __future__ import annotations
 from typing import Any
 
 import pytest
+from rich.text import Text
 
 from eggraph.eval.metrics import is_unknown, score_answer
 from eggraph.graph import EventGroundingGraph
@@ -323,8 +324,9 @@ def test_first_run_record_matches_the_set() -> None:
 
 
 def test_explanations_are_clean_sentences(memory: Memory) -> None:
-    """An explanation ends in a full stop right after a word or citation, never in " ."."""
+    """An explanation ends in a full stop right after a word or citation, never in " .",
+    and a console that reads markup (``egg demo`` prints with rich) shows all of it."""
     for question, given, _, _ in [*CASES, *HELD_OUT]:
         explanation = memory.ask(question, modality=given, now=NOW).explanation
         assert not explanation.endswith(" ."), (question, explanation)
-        assert "[" not in explanation, (question, explanation)
+        assert Text.from_markup(explanation).plain == explanation, (question, explanation)

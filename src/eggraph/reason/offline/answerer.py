@@ -278,8 +278,9 @@ class _Solver:
         return f"no event {what} was observed"
 
     def state_changes(self, pool: set[int] | None = None) -> list[tuple[int, ObjectNode]]:
-        """Return (time, object), oldest first, for each time an object the question names
-        entered the state its verb says ("switched on", "opened"), in the window, up to now.
+        """Return (time, object), oldest first, for each time an object the question names (or
+        one of ``pool``) entered the state its verb says ("switched on", "opened"), in the
+        window, up to now.
 
         States are the time-variant attributes V^i (§III): a device's switching is recorded
         there even when no event summary mentions it.
