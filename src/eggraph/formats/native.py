@@ -24,13 +24,15 @@ numbers a row, ``pose_camera`` 7 a pose: position then quaternion). Histories ar
 ``positions`` gives each object's sample count, and its samples follow one another, in order, in
 ``position_t``/``position_xyz``; the same for states and for events' poses. Sparse fields are
 objects keyed by row (or pose) number as a string, holding only the rows that have a value.
-``null`` means none: an event without room (``room``) or position (three nulls), a spatial
-edge still open (``end``). Only ``id`` and the fields a record cannot do without (names,
+``null`` means none: an event without room (``room``) or position (three nulls; one with
+poses then gets their mean camera position, as ``add_event`` gives it), a spatial edge still
+open (``end``). Only ``id`` and the fields a record cannot do without (names,
 classes, times, endpoints) are required; a missing optional column reads as its default
 (position (0, 0, 0), layer "room", caption, summary and role "", relation "contains", kind
 "role", no room, no position, no bounds, attributes, histories or poses).
 
 Event edges are written in id order, so their ids arrive ascending and each is new at a glance.
+A bad file fails with one line naming the file and the column or row (``events[3].end``).
 Times are int ns (UTC); positions metres. Readers of later versions keep reading version 1:
 ``READERS`` maps each known version to its reader.
 """

@@ -9,8 +9,8 @@ the questions pruning and reasoning ask cheap at a robot's lifetime of events (1
 - event edges by event and by spatial node, spatial edges by parent and by child — O(k);
 - adding an event: O(log n) to find its place, append in the common in-order case.
 
-E^E is stored once, in exact-size edge lists held by the events themselves (the lists the
-operators read), indexed again only by spatial node; ``event_edges`` is a read-only mapping over
+E^E is stored once, in edge tuples held by the events themselves, indexed again only by spatial
+node; ``event_edges`` is a read-only mapping over
 them (``EventEdgeTable``). A global id → edge dict (~130-170 B per event at three edges an
 event) and an event id → list dict (~80 B at 10^6 events, counting its resizes) would otherwise
 take most of the headroom under the issue's 1 KB-per-event budget.
@@ -43,10 +43,10 @@ Node = ObjectNode | RoomNode | EventNode
 
 
 class EventEdgeTable(Mapping[int, EventEdge]):
-    """E^E as a read-only id → edge mapping over the edge lists the graph's events hold.
+    """E^E as a read-only id → edge mapping over the edges the graph's events hold.
 
-    ``len``, ``values()`` and ``items()`` walk the lists (event by event, each in insertion
-    order). Looking an edge up by id is rare (files restoring ids out of order, tests), so the
+    ``len``, ``values()`` and ``items()`` walk the events' edges (event by event, each in
+    insertion order). Looking an edge up by id is rare (files restoring ids out of order, tests), so the
     id index behind ``[id]`` and ``in`` is built on first use and then kept up to date.
     """
 
@@ -66,7 +66,7 @@ class EventEdgeTable(Mapping[int, EventEdge]):
         return self._index
 
     def _edges(self) -> Iterator[EventEdge]:
-        return chain.from_iterable(e._edges for e in self._events.values() if e._edges)
+        return chain.from_iterable(e._edges for e in self._events.values())
 
     def __getitem__(self, edge_id: int) -> EventEdge:
         return self._ids()[edge_id]
@@ -289,7 +289,7 @@ class EventGroundingGraph:
         event_ids = set(self.events).union(e.id for e in events)
         _check_rows(
             events,
-            lambda e: e._edges is not None,
+            lambda e: bool(e._edges),
             "events",
             "id",
             lambda e: f"event {e.id} already has edges: a record of another graph",
@@ -397,10 +397,10 @@ class EventGroundingGraph:
         return edge
 
     def _link(self, edge: EventEdge) -> None:
-        # A new exact-size list per edge: an event has a few edges, and a list grown by append
-        # (or built by unpacking) would reserve room for four or more.
+        # A tuple, not a list: an event has a few edges, and a tuple of three takes 64 B where a
+        # list takes 96 (its header and a separate, rounded-up array).
         event = self.events[edge.event]
-        event._edges = [edge] if event._edges is None else event._edges + [edge]  # noqa: RUF005
+        event._edges = (*event._edges, edge)
 
     def add_spatial_edge(
         self,
@@ -518,9 +518,15 @@ class EventGroundingGraph:
         return list(self._start_order)
 
     def edges_of_event(self, event_id: int) -> list[EventEdge]:
-        """Return the event edges of ``event_id`` (its objects' roles and its location)."""
+        """Return the event edges of ``event_id`` (its objects' roles and its location).
+
+        A new list each call: the event keeps them as a tuple, the smaller record.
+        """
+        return list(self._edges_of(event_id))
+
+    def _edges_of(self, event_id: int) -> tuple[EventEdge, ...]:
         event = self.events.get(event_id)
-        return (event._edges or []) if event is not None else []
+        return event._edges if event is not None else ()
 
     def edges_of_node(self, node_id: int) -> list[EventEdge]:
         """Return the event edges that reach spatial node ``node_id``."""
@@ -528,7 +534,7 @@ class EventGroundingGraph:
 
     def objects_of_event(self, event_id: int) -> list[int]:
         """Return the ids of the objects involved in ``event_id`` (role edges), O(k)."""
-        return [e.node for e in self.edges_of_event(event_id) if e.kind == "role"]
+        return [e.node for e in self._edges_of(event_id) if e.kind == "role"]
 
     def events_of(self, node_id: int) -> list[int]:
         """Return the ids of the events linked to spatial node ``node_id``, O(k)."""

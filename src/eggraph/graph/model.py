@@ -161,7 +161,7 @@ class EventNode:
     poses: tuple[ObservationPose, ...] = ()
     position: Vec3 | None = None
     _attributes: dict[str, Any] | None = None
-    _edges: list[EventEdge] | None = field(default=None, repr=False)
+    _edges: tuple[EventEdge, ...] = field(default=(), repr=False)
 
     kind = "event"
 
