@@ -9,11 +9,11 @@ the questions pruning and reasoning ask cheap at a robot's lifetime of events (1
 - event edges by event and by spatial node, spatial edges by parent and by child — O(k);
 - adding an event: O(log n) to find its place, append in the common in-order case.
 
-E^E is stored once, in edge tuples held by the events themselves, indexed again only by spatial
-node; ``event_edges`` is a read-only mapping over
-them (``EventEdgeTable``). A global id → edge dict (~130-170 B per event at three edges an
-event) and an event id → list dict (~80 B at 10^6 events, counting its resizes) would otherwise
-take most of the headroom under the issue's 1 KB-per-event budget.
+E^E is stored once, in edge tuples held by the events themselves, and indexed again only by
+spatial node; ``event_edges`` is a read-only mapping over them (``EventEdgeTable``). A global
+id → edge dict (~130-170 B per event at three edges an event) and an event id → list dict (~80 B
+at 10^6 events, counting its resizes) would otherwise take most of the headroom under the
+issue's 1 KB-per-event budget.
 """
 
 from __future__ import annotations
@@ -46,8 +46,9 @@ class EventEdgeTable(Mapping[int, EventEdge]):
     """E^E as a read-only id → edge mapping over the edges the graph's events hold.
 
     ``len``, ``values()`` and ``items()`` walk the events' edges (event by event, each in
-    insertion order). Looking an edge up by id is rare (files restoring ids out of order, tests), so the
-    id index behind ``[id]`` and ``in`` is built on first use and then kept up to date.
+    insertion order). Looking an edge up by id is rare (files restoring ids out of order,
+    tests), so the id index behind ``[id]`` and ``in`` is built on first use and then kept up
+    to date.
     """
 
     def __init__(self, events: dict[int, EventNode]) -> None:
