@@ -90,6 +90,28 @@ for _key, _groups in _ACTIVITY_GROUP_OF.items():
         _ACTIVITY_PHRASES.setdefault(frozenset(_key), []).extend(_groups)
 
 
+_OBJECT_SYNONYMS: dict[str, frozenset[str]] = {}
+for _group in OBJECT_GROUPS:
+    _words = {m for m in _group if " " not in m}
+    for _word in _words:
+        _OBJECT_SYNONYMS[_word] = _OBJECT_SYNONYMS.get(_word, frozenset()) | (_words - {_word})
+
+
+def _with_object_synonyms(alternatives: dict[frozenset[str], float]) -> None:
+    """Add each activity alternative with its object word swapped for a synonym of the object.
+
+    The lexicon spells an activity with one name of its object ("talk on the phone"), but a
+    summary names the object as it was seen ("talks on the black smartphone"): matching is by
+    lemma sets, so the modifier in between does no harm, while the other name does. A swapped
+    alternative weighs as a paraphrase. Only phrases are swapped: an object word alone ("tv")
+    is weak evidence of an activity already, and its synonyms ("screen") weaker still.
+    """
+    for lemmas in [alt for alt in alternatives if len(alt) > 1]:
+        for word in lemmas:
+            for other in _OBJECT_SYNONYMS.get(word, ()):
+                alternatives.setdefault((lemmas - {word}) | {other}, SYNONYM)
+
+
 def _synonym_keys(
     key: tuple[str, ...],
     group_of: dict[tuple[str, ...], list[int]],
@@ -391,6 +413,8 @@ class GraphIndex:
         for gi in groups:
             for member in _ACTIVITY_MEMBERS[gi]:
                 alternatives.setdefault(frozenset(member), SYNONYM)
+        if groups:
+            _with_object_synonyms(alternatives)
         for hyponym in HYPERNYMS.get(" ".join(key), ()):
             alternatives.setdefault(frozenset({hyponym}), SYNONYM)
         if (
