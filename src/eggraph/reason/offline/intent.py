@@ -508,6 +508,8 @@ class Analyzer:
             analysis.seen = True
             analysis.order = analysis.order or focus_info.get("order")  # type: ignore[assignment]
         analysis.target = self._target(analysis, tokens, focus_info)
+        if _counts_activity_noun(analysis, tokens):
+            analysis.count_of = "events"
         self._refine_focus(analysis, words, focus_info.get("wh_at"))
         anchor_clause = analysis.anchor
         if (
@@ -1015,6 +1017,24 @@ def _after_preposition(tokens: list[Token], first: int) -> bool:
     while j >= 0 and (tokens[j].text in _DETERMINERS or tokens[j].text in ("of", "to")):
         j -= 1
     return j >= 0 and tokens[j].text in _SPATIAL_PREPOSITIONS
+
+
+def _counts_activity_noun(a: Analysis, tokens: list[Token]) -> bool:
+    """Return whether "how many" counts an activity noun after the object it names.
+
+    In "how many phone calls", "how many mug washes" the counted head is the plural activity
+    ("calls"), the object word before it only a modifier: the answer is the number of
+    occasions. "How many mugs did I wash" counts the objects: no plural activity noun follows.
+    """
+    target = a.target
+    if a.focus is not Focus.COUNT or a.count_of != "objects" or target is None or target.generic:
+        return False
+    after = target.last + 1
+    if after >= len(tokens) or tokens[after].kind != "word":
+        return False
+    tok = tokens[after]
+    plural = tok.text != tok.lemma and tok.text.endswith("s")
+    return plural and any(tok.lemma in c.alternatives[0][0] for c in a.main.concepts)
 
 
 def _only_fillers(tokens: list[Token], lo: int, hi: int) -> bool:
