@@ -161,14 +161,22 @@ def _optional_float(value: Any) -> float | None:
 
 
 class _Table:
-    """One table of a version-1 document: equally long columns, read with one-line errors."""
+    """One table of a version-1 document: equally long columns, read with one-line errors.
 
-    def __init__(self, doc: dict[str, Any], name: str) -> None:
+    Its node ids and texts come out as one object per distinct value across the document
+    (``shared``): JSON parsing makes a new object for every occurrence, so a loaded graph
+    would otherwise hold its own copy of each node id an edge names and of each repeated
+    summary, role or kind — ~450 B more per event than the graph that was saved. (Times and
+    edge ids are left as parsed: they seldom repeat, and sharing them costs load time.)
+    """
+
+    def __init__(self, doc: dict[str, Any], name: str, shared: dict[Any, Any]) -> None:
         columns = doc.get(name, {})
         if not isinstance(columns, dict):
             raise FormatError("expected an object of columns", field=name)
         self.name = name
         self.columns = columns
+        self.shared = shared
         self.rows = len(self._list("id", columns.get("id", [])))
 
     def _list(self, key: str, values: Any) -> list[Any]:
@@ -214,8 +222,13 @@ class _Table:
                     ) from None
             raise
 
+    def node_ids(self, key: str, default: Any = _REQUIRED) -> list[Any]:
+        """Return column ``key`` of node ids, shared; null is allowed where the default is None."""
+        values = self.column(key, _optional_int if default is None else int, default)
+        return list(map(self.shared.setdefault, values, values))
+
     def texts(self, key: str, default: Any = _REQUIRED, *, rows: int | None = None) -> list[str]:
-        """Return text column ``key`` as it is, after one pass checking each value is a string."""
+        """Return text column ``key``, shared, after one pass checking each value is a string."""
         values = self.column(key, None, default, rows=rows)
         if not set(map(type, values)) <= {str}:
             for i, value in enumerate(values):
@@ -223,7 +236,7 @@ class _Table:
                     raise FormatError(
                         f"expected a string, got {value!r}", field=f"{self.name}[{i}].{key}"
                     )
-        return values
+        return list(map(self.shared.setdefault, values, values))
 
     def sparse(self, key: str, rows: int | None = None) -> dict[int, Any]:
         """Return the sparse column ``key`` as row number → value (absent = empty)."""
@@ -300,8 +313,8 @@ def _runs(counts: list[int], values: list[Any], table: _Table, key: str) -> Iter
         at += count
 
 
-def _rooms(doc: dict[str, Any]) -> list[RoomNode]:
-    t = _Table(doc, "rooms")
+def _rooms(doc: dict[str, Any], shared: dict[Any, Any]) -> list[RoomNode]:
+    t = _Table(doc, "rooms", shared)
     bounds = t.vectors("bounds", 6)
     attributes = t.attributes()
     positions = _vectors(t.column("position", float, 0.0, width=3))
@@ -316,7 +329,7 @@ def _rooms(doc: dict[str, Any]) -> list[RoomNode]:
         )
         for i, (room_id, name, position, layer) in enumerate(
             zip(
-                t.column("id", int),
+                t.node_ids("id"),
                 t.texts("name"),
                 positions,
                 t.texts("layer", "room"),
@@ -326,8 +339,8 @@ def _rooms(doc: dict[str, Any]) -> list[RoomNode]:
     ]
 
 
-def _objects(doc: dict[str, Any]) -> list[ObjectNode]:
-    t = _Table(doc, "objects")
+def _objects(doc: dict[str, Any], shared: dict[Any, Any]) -> list[ObjectNode]:
+    t = _Table(doc, "objects", shared)
     attributes = t.attributes()
     counts = t.counts("positions")
     samples = [
@@ -360,7 +373,7 @@ def _objects(doc: dict[str, Any]) -> list[ObjectNode]:
         )
         for i, (object_id, name, object_class, caption, positions, history) in enumerate(
             zip(
-                t.column("id", int),
+                t.node_ids("id"),
                 t.texts("name"),
                 t.texts("object_class"),
                 t.texts("caption", ""),
@@ -372,8 +385,8 @@ def _objects(doc: dict[str, Any]) -> list[ObjectNode]:
     ]
 
 
-def _events(doc: dict[str, Any]) -> list[EventNode]:
-    t = _Table(doc, "events")
+def _events(doc: dict[str, Any], shared: dict[Any, Any]) -> list[EventNode]:
+    t = _Table(doc, "events", shared)
     attributes = t.attributes()
     counts = t.counts("poses")
     n_poses = sum(counts)
@@ -404,11 +417,11 @@ def _events(doc: dict[str, Any]) -> list[EventNode]:
         )
         for i, (event_id, start, end, summary, room, run, position) in enumerate(
             zip(
-                t.column("id", int),
+                t.node_ids("id"),
                 t.column("start", int),
                 t.column("end", int),
                 t.texts("summary", ""),
-                t.column("room", _optional_int, None),
+                t.node_ids("room", None),
                 _runs(counts, poses, t, "pose_t"),
                 positions,
                 strict=True,
@@ -417,14 +430,14 @@ def _events(doc: dict[str, Any]) -> list[EventNode]:
     ]
 
 
-def _spatial_edges(doc: dict[str, Any]) -> list[SpatialEdge]:
-    t = _Table(doc, "spatial_edges")
+def _spatial_edges(doc: dict[str, Any], shared: dict[Any, Any]) -> list[SpatialEdge]:
+    t = _Table(doc, "spatial_edges", shared)
     return list(
         map(
             SpatialEdge,
             t.column("id", int),
-            t.column("parent", int),
-            t.column("child", int),
+            t.node_ids("parent"),
+            t.node_ids("child"),
             t.column("start", int),
             t.column("end", _optional_int, None),
             t.texts("relation", "contains"),
@@ -432,14 +445,14 @@ def _spatial_edges(doc: dict[str, Any]) -> list[SpatialEdge]:
     )
 
 
-def _event_edges(doc: dict[str, Any]) -> list[EventEdge]:
-    t = _Table(doc, "event_edges")
+def _event_edges(doc: dict[str, Any], shared: dict[Any, Any]) -> list[EventEdge]:
+    t = _Table(doc, "event_edges", shared)
     return list(
         map(
             EventEdge,
             t.column("id", int),
-            t.column("event", int),
-            t.column("node", int),
+            t.node_ids("event"),
+            t.node_ids("node"),
             t.texts("role", ""),
             t.texts("kind", "role"),
         )
@@ -461,15 +474,16 @@ def _read_v1(doc: dict[str, Any]) -> EventGroundingGraph:
     except EggError as err:
         raise FormatError(err.message, field="timezone") from None
     graph.attributes.update(attributes)
+    shared: dict[Any, Any] = {}
     collecting = gc.isenabled()
     gc.disable()
     try:
         graph.add_records(
-            rooms=_rooms(doc),
-            objects=_objects(doc),
-            events=_events(doc),
-            spatial_edges=_spatial_edges(doc),
-            event_edges=_event_edges(doc),
+            rooms=_rooms(doc, shared),
+            objects=_objects(doc, shared),
+            events=_events(doc, shared),
+            spatial_edges=_spatial_edges(doc, shared),
+            event_edges=_event_edges(doc, shared),
         )
     except GraphError as err:
         raise FormatError(err.message, field=err.field) from None
