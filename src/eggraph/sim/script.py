@@ -566,12 +566,17 @@ def _plan_work(scene: _Scene, dice: Dice) -> _Plan | None:
     )
 
 
+def _desk_or_table(scene: _Scene, dice: Dice) -> Support | None:
+    """Return a desk or table, rooms weighted by the person's habits; None if there is none."""
+    options = scene.supports_of("desk", "table")
+    return options[dice.weighted([_room_weight(scene, s) for s in options])] if options else None
+
+
 def _plan_phone(scene: _Scene, dice: Dice) -> _Plan | None:
     phone = _pick(scene, dice, _portable(scene, ("phone",)))
-    options = scene.supports_of("desk", "table")
-    if phone is None or not options:
+    support = _desk_or_table(scene, dice) if phone is not None else None
+    if phone is None or support is None:
         return None
-    support = options[dice.weighted([_room_weight(scene, s) for s in options])]
     return _Plan(
         "phone_call",
         support.room,
@@ -669,10 +674,9 @@ def _plan_take(scene: _Scene, dice: Dice) -> _Plan | None:
 
 def _plan_read(scene: _Scene, dice: Dice) -> _Plan | None:
     book = _pick(scene, dice, _portable(scene, ("book",)))
-    options = scene.supports_of("desk", "table")
-    if book is None or not options:
+    support = _desk_or_table(scene, dice) if book is not None else None
+    if book is None or support is None:
         return None
-    support = options[dice.weighted([_room_weight(scene, s) for s in options])]
     return _Plan(
         "read_book",
         support.room,
