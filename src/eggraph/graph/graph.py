@@ -518,14 +518,11 @@ class EventGroundingGraph:
         """Return all event ids sorted by start time."""
         return list(self._start_order)
 
-    def edges_of_event(self, event_id: int) -> list[EventEdge]:
+    def edges_of_event(self, event_id: int) -> tuple[EventEdge, ...]:
         """Return the event edges of ``event_id`` (its objects' roles and its location).
 
-        A new list each call: the event keeps them as a tuple, the smaller record.
+        The event's own tuple, not a copy: pruning reads it for every kept event (§IV-B).
         """
-        return list(self._edges_of(event_id))
-
-    def _edges_of(self, event_id: int) -> tuple[EventEdge, ...]:
         event = self.events.get(event_id)
         return event._edges if event is not None else ()
 
@@ -535,7 +532,7 @@ class EventGroundingGraph:
 
     def objects_of_event(self, event_id: int) -> list[int]:
         """Return the ids of the objects involved in ``event_id`` (role edges), O(k)."""
-        return [e.node for e in self._edges_of(event_id) if e.kind == "role"]
+        return [e.node for e in self.edges_of_event(event_id) if e.kind == "role"]
 
     def events_of(self, node_id: int) -> list[int]:
         """Return the ids of the events linked to spatial node ``node_id``, O(k)."""
