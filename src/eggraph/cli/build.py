@@ -65,16 +65,14 @@ def register(app: typer.Typer) -> None:
         ),
     ) -> None:
         """Build (or with --append, extend) an Event-Grounding Graph from robot observations."""
-        from eggraph.cli.common import fail_on_egg_error
+        from eggraph.cli.common import configure_llm, fail_on_egg_error
         from eggraph.formats import load, save
         from eggraph.ingest import build_graph
-        from eggraph.perception.captioning import captioner_names
 
-        if captioner not in captioner_names():
-            from eggraph.reason.llm.plugins import LLMSettings, register_captioners
-
-            register_captioners(LLMSettings(model=model, base_url=base_url, no_cache=no_cache))
         with fail_on_egg_error():
+            configure_llm(
+                "offline", model=model, base_url=base_url, no_cache=no_cache, captioner=captioner
+            )
             graph = load(output) if append and output.exists() else None
             report = build_graph(
                 dataset,

@@ -28,16 +28,26 @@ def configure_llm(
     base_url: str | None,
     no_cache: bool,
     judge: str = "lexical",
+    captioner: str = "offline",
 ) -> None:
-    """Register the LLM reasoners (and judge) with the command line's settings, when one is asked for.
+    """Register the LLM entries with the command line's settings when a reasoner, judge or captioner needs them.
 
     Offline runs import nothing of the LLM package; ``--model``/``--base-url`` fill in what the
     environment (``EGG_MODEL``, ``EGG_BASE_URL``, ``OPENAI_API_KEY``) and config file leave open.
     """
     from eggraph.reason.registry import LLM_REASONERS
 
-    if reasoner not in LLM_REASONERS and judge != "llm":
+    if reasoner not in LLM_REASONERS and judge != "llm" and not _unregistered(captioner):
         return
     from eggraph.reason.llm.plugins import LLMSettings, register
 
     register(LLMSettings(model=model, base_url=base_url, no_cache=no_cache))
+
+
+def _unregistered(captioner: str) -> bool:
+    """Return whether ``captioner`` is not among the captioners known without the LLM package."""
+    if captioner == "offline":
+        return False
+    from eggraph.perception.captioning import captioner_names
+
+    return captioner not in captioner_names()
