@@ -30,6 +30,7 @@ from eggraph.graph import EventGroundingGraph
 from eggraph.reason.offline.lexicon import (
     ACTIVITY_GROUPS,
     BEVERAGES,
+    CATENATIVE_VERBS,
     COLOUR_FAMILY,
     COLOURS,
     CONSUMABLES,
@@ -39,6 +40,7 @@ from eggraph.reason.offline.lexicon import (
     MATERIALS,
     OBJECT_GROUPS,
     OBJECT_KINDS,
+    OCCURRENCE_NOUNS,
     PARTICLES,
     PATTERNS,
     ROOM_GROUPS,
@@ -48,6 +50,7 @@ from eggraph.reason.offline.lexicon import (
 )
 from eggraph.reason.offline.semantic import MAX_DOCS, SemanticMatcher
 from eggraph.reason.offline.text import lemmas_of, name_key, phrase_key
+from eggraph.reason.offline.wordnet import WordNet, default_wordnet
 
 logger = logging.getLogger(__name__)
 
@@ -182,6 +185,7 @@ class GraphIndex:
     def __init__(self, graph: EventGroundingGraph, semantic: SemanticMatcher | None = None) -> None:
         self.graph = graph
         self.semantic = semantic
+        self.wordnet: WordNet | None = default_wordnet()
         self.doc_texts: list[str] = []
         self.signature = self._signature(graph)
         self.room_keys: dict[tuple[str, ...], dict[int, float]] = {}
@@ -437,6 +441,40 @@ class GraphIndex:
             )
         return Concept(text, tuple(alternatives.items()), required)
 
+    def ungrounded(self, concept: Concept) -> str:
+        """Return what a concept that may match no event is: "ok", "filler" or "missing".
+
+        A question's leftover words are required of every event it is about, so one word the
+        graph never uses ("my longest unbroken laptop session") used to veto every event. A
+        word that matches some event is "ok". A single word that matches none is read with
+        WordNet: a thing a robot could see ("microwave": a concrete noun) is "missing" — the
+        graph holds nothing of it, so nothing matches and "did I use the microwave?" is no; an
+        adjective or adverb, a noun of time, state, quantity, attribute or relation, a stative
+        or catenative verb, an occurrence noun ("session") is "filler" and is set aside. Verbs
+        of action and nouns of acts stay "ok": an absent "dance" is an event that did not happen.
+        """
+        if len(concept.text.split()) > 1 or len(concept.alternatives[0][0]) != 1:
+            return "ok"
+        (word,) = concept.alternatives[0][0]
+        if word in OCCURRENCE_NOUNS or word in CATENATIVE_VERBS:
+            return "ok" if self._match_docs([concept]) else "filler"
+        wordnet = self.wordnet
+        if wordnet is None or word in CONSUMABLES or word in self.postings:
+            return "ok"
+        if not concept.required or self._match_docs([concept]):
+            return "ok"
+        reading = wordnet.reading(word)
+        if reading is None:
+            return "ok"  # an adjective or adverb is not required anyway; an unknown word is content
+        pos, lexfile = reading
+        if pos == "n" and wordnet.scene_sense(word) is not None:
+            return "missing"
+        if pos == "n" and lexfile in _ABSTRACT_NOUN_FILES:
+            return "filler"
+        if pos == "v" and lexfile == _STATIVE_VERB_FILE:
+            return "filler"
+        return "ok"
+
     def phrase_concepts(
         self, lemmas: Sequence[str], texts: Sequence[str], fixed: Sequence[bool] | None = None
     ) -> list[Concept]:
@@ -634,6 +672,13 @@ class GraphIndex:
     def idf(self, lemma: str) -> float:
         """Return log(1 + docs / (1 + docs containing ``lemma``))."""
         return log(1 + len(self.docs) / (1 + len(self.postings.get(lemma, ()))))
+
+
+_ABSTRACT_NOUN_FILES = frozenset([3, 7, 9, 11, 15, 23, 24, 26, 28])
+"""WordNet noun files (lexnames(5WN)) that name no act or thing: noun.Tops, noun.attribute,
+noun.cognition, noun.event, noun.location, noun.quantity, noun.relation, noun.state, noun.time."""
+_STATIVE_VERB_FILE = 42
+"""verb.stative: being and having ("stretch", "lie"), not doing."""
 
 
 def _run(

@@ -38,6 +38,7 @@ from eggraph.reason.offline.lexicon import (
     LIGHT_VERBS,
     MATERIALS,
     NEGATIONS,
+    NUMBER_WORDS,
     PARTICLES,
     SCAFFOLD,
     STATE_CHANGE_VERBS,
@@ -194,6 +195,21 @@ _ORDER_FIRST = frozenset(["first", "earliest", "initially", "originally", "first
 _ORDER_LAST = frozenset(
     ["last", "latest", "lastly", "finally", "recent", "recently", "previous", "final"]
 )
+_ORDINALS: dict[str, int] = {
+    "second": 2,
+    "third": 3,
+    "fourth": 4,
+    "fifth": 5,
+    "sixth": 6,
+    "seventh": 7,
+    "eighth": 8,
+    "ninth": 9,
+    "tenth": 10,
+}
+"""Ordinals beyond first and last; "second to last" / "penultimate" count from the end."""
+_FROM_END = frozenset(["last", "final", "latest"])
+_QUANTIFIERS = frozenset(["every", "each", "always", "daily", "both", "all", "single"])
+"""Quantifier words: they say how many occasions must hold, not what happened."""
 _TOTAL_WORDS = frozenset(["total", "altogether", "overall", "combined", "spend", "spent", "sum"])
 _POSITION_WORDS = frozenset(
     ["position", "coordinate", "coordinates", "xyz", "exact", "exactly", "precise", "precisely"]
@@ -362,6 +378,11 @@ class Clause:
     concepts: list[Concept] = field(default_factory=list)
     light: bool = False
     pronoun: bool = False
+    ignored: list[str] = field(default_factory=list)
+    """Words that match nothing in the graph and say nothing about what happened ("single",
+    "unbroken", "session"): set aside, at a cost in confidence, instead of vetoing every event."""
+    missing: list[str] = field(default_factory=list)
+    """Things named that the graph holds nothing of ("the microwave"): they veto every event."""
 
     @property
     def empty(self) -> bool:
@@ -383,6 +404,8 @@ class Analysis:
     anchor_time: TimeExpr | None = None  # a time said inside the anchor clause, for it alone
     immediate: bool = False
     order: str | None = None  # "first", "last"
+    nth: int | None = None  # an ordinal occasion: 2 = the second, -2 = the second to last
+    every: str | None = None  # "day": on every observed day; "time": on every occasion
     rank: str | None = None  # "most", "least"
     rank_by: str = "count"  # or "duration"
     negated: bool = False
@@ -398,6 +421,16 @@ class Analysis:
     present: bool = False  # the copula is in the present tense: "where is", not "where was"
     endpoint: str = "start"  # which end of an occasion a time question asks for
     notes: list[str] = field(default_factory=list)
+
+    @property
+    def ignored(self) -> list[str]:
+        """Return the question's words that matched nothing in the graph and were set aside."""
+        return self.main.ignored + (self.anchor.ignored if self.anchor is not None else [])
+
+    @property
+    def missing(self) -> list[str]:
+        """Return the things the question names that the graph holds nothing of ("microwave")."""
+        return self.main.missing + (self.anchor.missing if self.anchor is not None else [])
 
     @property
     def vacuous(self) -> bool:
@@ -567,6 +600,10 @@ class Analyzer:
                 or lem in NEGATIONS
                 or lem in _ORDER_FIRST
                 or lem in _ORDER_LAST
+                or lem in _ORDINALS
+                or lem in _QUANTIFIERS
+                or lem in NUMBER_WORDS
+                or (lem == "day" and i > 0 and tokens[i - 1].lemma in _QUANTIFIERS)
                 or lem in _TOTAL_WORDS
                 or lem in _POSITION_WORDS
                 or lem in _GENERIC_OBJECT
@@ -609,7 +646,19 @@ class Analyzer:
             light_words.add("have")  # "had a coffee", "having lunch": "have" is a stop word
         kept = index.consumables(kept, light_words)
         named = {lem for m in clause.mentions if m.head for lem in m.head}
-        clause.concepts = [_discount(c, named) for c in kept]
+        grounded: list[Concept] = []
+        for concept in kept:
+            verdict = index.ungrounded(concept)
+            if verdict == "filler":
+                clause.ignored.append(concept.text)
+                continue
+            if verdict == "missing":
+                # the thing itself, not the activities the lexicon relates it to ("heat")
+                clause.missing.append(concept.text)
+                grounded.append(Concept(concept.text, concept.alternatives[:1], True))
+                continue
+            grounded.append(concept)
+        clause.concepts = [_discount(c, named) for c in grounded]
         return clause
 
     def _scan_phrases(
@@ -793,10 +842,29 @@ class Analyzer:
                 a.rank, a.rank_by = "most", "duration"
             elif word in ("shortest",):
                 a.rank, a.rank_by = "least", "duration"
+            elif word in _ORDINALS and not (pos > 0 and texts[pos - 1].isdigit()):
+                n = _ORDINALS[word]
+                after = texts[pos + 1 : pos + 3]
+                from_end = bool(_FROM_END & set(after)) or "end" in after
+                a.nth = -n if from_end else n
+                if from_end:
+                    a.order = None
+            elif word == "penultimate":
+                a.nth = -2
             elif word in _ORDER_FIRST and a.order is None:
                 a.order = "first"
-            elif word in _ORDER_LAST and a.order is None:
+            elif word in _ORDER_LAST and a.order is None and a.nth is None:
                 a.order = "last"
+            every_day = word in ("every", "each") and nxt in (
+                "day",
+                "single",
+                "morning",
+                "afternoon",
+            )
+            if every_day or word == "daily" or (word == "all" and nxt == "days"):
+                a.every = "day"
+            elif word == "always" or (word in ("every", "each") and nxt in ("time", "occasion")):
+                a.every = a.every or "time"
             if word in NEGATIONS:
                 a.negated = True
         if a.rank is not None and ({"time", "long"} & set(texts)) and a.focus is not Focus.TIME:

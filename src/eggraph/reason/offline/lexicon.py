@@ -856,3 +856,48 @@ HYPERNYMS: dict[str, frozenset[str]] = {
 }
 """Words for a kind of thing that summaries name by its members: a question's "beverage" is
 the "tea" or "coffee" of an event. One-way, unlike the groups: "tea" is no "beverage" of coffee."""
+
+
+OCCURRENCE_NOUNS: frozenset[str] = frozenset(
+    [
+        "session",
+        "stretch",
+        "bout",
+        "spell",
+        "round",
+        "stint",
+        "occasion",
+        "instance",
+        "episode",
+        "go",
+        "turn",
+        "run",
+        "sitting",
+        "visit",
+    ]
+)
+"""Nouns that count or bound occasions of something else ("my longest laptop session"): they
+name no activity of their own, so a graph that never says "session" still answers."""
+
+CATENATIVE_VERBS: frozenset[str] = frozenset(
+    [
+        "manage",
+        "try",
+        "attempt",
+        "happen",
+        "bother",
+        "tend",
+        "seem",
+        "appear",
+        "continue",
+        "remember",
+        "forget",
+        "need",
+        "want",
+        "intend",
+        "mean",
+        "decide",
+        "actually",
+    ]
+)
+"""Verbs that take another verb ("did I manage to make coffee"): the other verb is the event."""

@@ -95,12 +95,15 @@ class TimeExpr:
         start, end: the window T_Q in ns (inclusive), ``None`` = unbounded on that side.
         point: the instant the question asks about ("at 15:30", "two hours ago"), or None.
         spans: the character spans of the normalized question that the expressions used.
+        ever: the question quantifies over the whole record ("ever", "at some point", "over
+            these three days", "so far"): any time up to now counts, not only now.
     """
 
     start: int | None = None
     end: int | None = None
     point: int | None = None
     spans: tuple[tuple[int, int], ...] = ()
+    ever: bool = False
 
     @property
     def found(self) -> bool:
@@ -208,6 +211,17 @@ def parse_time(text: str, now: int, tz: str) -> TimeExpr:
     scan.find(
         r"\b(?:right\s+now|just\s+now|at\s+the\s+moment|at\s+present|currently|presently|now)\b"
     )
+    # -- the whole record: restricts nothing, but says "at any time", not "now" -----------------
+    ever = bool(
+        scan.find(
+            r"\b(?:(?:over|across|during|in|for|throughout|within)\s+)?"
+            r"(?:all\s+(?:of\s+)?(?:the\s+|these\s+|those\s+)?|the\s+|these\s+|those\s+)"
+            r"(?:" + _NUM + r"|few|couple\s+of)\s+days\b"
+            r"|\b(?:ever|at\s+(?:some|any)\s+(?:point|time|stage)|at\s+all|all\s+along"
+            r"|(?:in|over|during)\s+(?:all\s+)?(?:this|that|the\s+whole)\s+(?:time|period|record)"
+            r"|(?:over|across|during|in)\s+the\s+(?:whole|entire)\s+(?:recording|record|period|time))\b"
+        )
+    )
     # -- sliding windows and offsets from now ------------------------------------------------
     for m in scan.find(
         r"\b(?:in|during|within|over|for|from)?\s*(?:the\s+)?(?:last|past|previous|preceding)\s+"
@@ -276,6 +290,8 @@ def parse_time(text: str, now: int, tz: str) -> TimeExpr:
     for _m in scan.find(r"\byesterday\b"):
         d = today - timedelta(days=1)
         set_days(d, d + timedelta(days=1))
+    for _m in scan.find(r"\b(?:before|prior\s+to|until)\s+today\b"):
+        end = at(today, 0) - 1
     for m in scan.find(r"\b(?:today|tonight)\b"):
         if m.group(0) == "tonight":
             start, end = at(today, 18 * 60), at(today, 30 * 60)
@@ -377,7 +393,7 @@ def parse_time(text: str, now: int, tz: str) -> TimeExpr:
         end = at(day_hi, 0) - 1 if end is None and day_hi is not None else end
     if start is not None and end is not None and end < start:
         start, end = end, start
-    return TimeExpr(start, end, point, spans)
+    return TimeExpr(start, end, point, spans, ever)
 
 
 def describe_window(start: int | None, end: int | None, tz: str) -> str:
