@@ -23,7 +23,7 @@ from dataclasses import dataclass, field, replace
 from typing import Any
 
 from eggraph.clock import NS_PER_S, format_wall
-from eggraph.graph import EventGroundingGraph, EventNode, ObjectNode, View
+from eggraph.graph import EventGroundingGraph, EventNode, ObjectNode, SpatialEdge, View
 from eggraph.reason.base import Answer, Modality, unknown_value
 from eggraph.reason.offline.engine import OfflineEngine
 from eggraph.reason.offline.grounding import Concept, GraphIndex
@@ -81,8 +81,17 @@ class OfflineAnswerer:
             result = _Solver(analysis, view, index, now, modality).solve()
         except _UnanswerableError as reason:
             return Answer.unknown(modality, str(reason))
+        if analysis.ignored:
+            # each word the graph could not ground is something the answer may have missed
+            result.confidence *= _IGNORED_COST ** len(analysis.ignored)
+            result.because += "; set aside, matching nothing: " + ", ".join(
+                f"'{w}'" for w in analysis.ignored
+            )
         return _render(result, modality, analysis, graph)
 
+
+_IGNORED_COST = 0.85
+"""Confidence kept per question word that matched nothing in the graph and was set aside."""
 
 _SCORE_TIER = 0.3
 """Events matching this much worse than the best match are not the occasion asked about."""
@@ -245,6 +254,8 @@ class _Solver:
         if a.rank is not None and a.rank_by == "duration":
             longest = max(events, key=_length)
             return longest if a.rank == "most" else min(events, key=_length)
+        if a.nth is not None:
+            return self.nth_of(events)
         if a.order == "first":
             return events[0]
         if a.order == "last" or len(events) == 1:
@@ -260,6 +271,24 @@ class _Solver:
             return closest[0]
         r.confidence = min(r.confidence, 0.6)
         return closest[-1]
+
+    def nth_of(self, events: list[EventNode]) -> EventNode:
+        """Return the n-th occasion of ``events`` (time order; negative n counts from the end).
+
+        Overlapping events are one occasion ("the second time I made coffee" is not the
+        second of two captions of the same brewing).
+        """
+        n = self.a.nth or 1
+        occasions: list[EventNode] = []
+        for e in events:
+            if occasions and e.start <= occasions[-1].end:
+                continue
+            occasions.append(e)
+        if abs(n) > len(occasions) or n == 0:
+            raise _UnanswerableError(
+                f"the question asks for occasion {n} but only {len(occasions)} were observed"
+            )
+        return occasions[n - 1] if n > 0 else occasions[n]
 
     def why_no_events(self) -> str:
         a = self.a
@@ -346,7 +375,14 @@ class _Solver:
         if stranded:
             exclude |= self.landmark_ids()
         by_role = stranded and bool(a.main.concepts) and not a.main.light
-        found = role_objects(self.index, [e.id for e in events], a.main, exclude, by_role=by_role)
+        found = role_objects(
+            self.index,
+            [e.id for e in events],
+            a.main,
+            exclude,
+            by_role=by_role,
+            preposition=a.stranded if stranded else None,
+        )
         targets = self.target_ids()
         if a.target is not None and not a.target.generic:
             found = {o: evs for o, evs in found.items() if o in targets}
@@ -416,6 +452,18 @@ class _Solver:
                 r.confidence = min(r.confidence, 0.5)
             r.because = f"{'most' if a.rank == 'most' else 'least'} {'time' if a.rank_by == 'duration' else 'often'} in events {_ids(events)}"
             return sorted(chosen, key=lambda o: graph.objects[o].name)
+        if a.nth is not None:
+            firsts = sorted(
+                (min(graph.events[ev].start for ev in evs), o) for o, evs in used.items()
+            )
+            n = a.nth
+            if abs(n) > len(firsts):
+                raise _UnanswerableError(
+                    f"the question asks for object {n} in order of use but only {len(firsts)} were used"
+                )
+            chosen = [firsts[n - 1 if n > 0 else n][1]]
+            r.because = f"object {n} in order of first use in events {_ids(events)}"
+            return chosen
         if a.order is not None:
             ordered = sorted(
                 (
@@ -510,6 +558,21 @@ class _Solver:
             return _room_containing(graph, sample.position)
         return None
 
+    def support_at(self, obj: ObjectNode, t: int) -> tuple[SpatialEdge, ObjectNode] | None:
+        """Return the support or containment edge of ``obj`` valid at ``t`` and its holder
+        ("on" the counter, "in" the fridge): the place part of "where is X" (where = place +
+        room). The latest-starting edge wins when several are open."""
+        graph = self.graph
+        valid = [
+            e
+            for e in graph.parent_edges(obj.id)
+            if e.parent in graph.objects and e.relation in ("on", "in") and e.valid_at(t)
+        ]
+        if not valid:
+            return None
+        edge = max(valid, key=lambda e: (e.start, e.id))
+        return edge, graph.objects[edge.parent]
+
     def _last_seen(self, obj: ObjectNode, before: int | None = None) -> int:
         limit = self.now if before is None else before
         sample = obj.position_at(limit)
@@ -561,6 +624,14 @@ class _Solver:
             r.boolean = not a.negated
             r.because = self._cite_changes(changes, r)
             return
+        if a.missing:
+            r.boolean = a.negated
+            r.because = "nothing the robot observed is " + " or ".join(f"'{m}'" for m in a.missing)
+            r.confidence = 0.8
+            return
+        if a.every == "day":
+            self.every_day(r)
+            return
         if a.state is not None and target is not None and not a.main.concepts:
             obj = self.one_object(r)
             state = _state_at(obj, self.moment())
@@ -576,7 +647,11 @@ class _Solver:
             hits: list[int] = []
             for oid in best_candidates(target):
                 obj = graph.objects[oid]
-                if a.time.start is not None or (a.time.end is not None and a.time.point is None):
+                if (
+                    a.time.start is not None
+                    or (a.time.end is not None and a.time.point is None)
+                    or a.time.ever
+                ):
                     lo, hi = a.time.start, a.time.end
                     for e in graph.parent_edges(oid):
                         if (
@@ -623,6 +698,27 @@ class _Solver:
             r.because = f"event {_cite(events[-1], self.tz)} matches"
         else:
             r.because = self.why_no_events()
+
+    def every_day(self, r: _Result) -> None:
+        """Answer "did I ... every day?": each day the robot observed anything (in the window,
+        up to now) must hold a matching event."""
+        a = self.a
+        graph = self.graph
+        lo, hi = self.window() or (None, None)
+        hi = self.now if hi is None else min(hi, self.now)
+        observed = {
+            format_wall(graph.events[e].start, self.tz)[:10] for e in graph.events_within(lo, hi)
+        }
+        events = self.events()
+        done = {format_wall(e.start, self.tz)[:10] for e in events}
+        missed = sorted(observed - done)
+        r.boolean = (not missed and bool(observed)) != a.negated
+        r.nodes_used += [e.id for e in events]
+        r.because = (
+            f"matching events on every observed day ({', '.join(sorted(observed))}): {_ids(events)}"
+            if not missed
+            else f"no matching event on {', '.join(missed)}"
+        )
 
     def count(self, r: _Result) -> None:
         a = self.a
@@ -763,6 +859,14 @@ class _Solver:
         name = _spoken(self.graph.rooms[room].name)
         r.text = name
         r.because = f"{obj.name} (node {obj.id}) was in {name} (room {room}) at {self._wall(t)}"
+        support = self.support_at(obj, t)
+        if support is not None:
+            edge, holder = support
+            r.edges_used.append(edge.id)
+            r.nodes_used.append(holder.id)
+            place = f"{'in' if edge.relation == 'in' else 'on'} the {_spoken_object(holder)}"
+            r.text = f"{place} in the {name}"
+            r.because += f", {place} (spatial edge {edge.id})"
         gone = self._carried_off(obj, t)
         if gone is not None:
             event, how = gone
@@ -1250,6 +1354,12 @@ def _words_in(obj: ObjectNode, vocabulary: dict[str, str]) -> list[str]:
         if word in vocabulary and word not in seen:
             seen.append(word)
     return seen
+
+
+def _spoken_object(obj: ObjectNode) -> str:
+    """Return an object as a person names it: its name without the index ("kitchen counter")."""
+    words = [w for w in obj.name.split("_") if not w.isdigit()]
+    return " ".join(words) or obj.object_class.replace("_", " ")
 
 
 def _spoken(name: str) -> str:

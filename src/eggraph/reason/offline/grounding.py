@@ -312,8 +312,41 @@ class GraphIndex:
                     slot[oid] = max(slot.get(oid, 0.0), KIND * w)
             if slot:
                 synonyms[kind_key] = slot
+        self._add_categories(exact, synonyms)
         self.object_keys = {**synonyms, **exact}
         self.weak_object_keys = {k: v for k, v in weak.items() if k not in self.object_keys}
+
+    def _add_categories(
+        self,
+        exact: dict[tuple[str, ...], dict[int, float]],
+        synonyms: dict[tuple[str, ...], dict[int, float]],
+    ) -> None:
+        """Let each object be named by its WordNet categories ("cutting tool" for a knife).
+
+        The categories are the hypernyms of the object's class (``WordNet.categories``), as key
+        phrases of weight ``KIND`` beside the lexicon's own kinds; a class's own name or
+        synonym always weighs more, so "the pot" is the pot even when a kettle is a pot too.
+        """
+        if self.wordnet is None:
+            return
+        by_class: dict[str, list[int]] = {}
+        for obj in self.graph.objects.values():
+            by_class.setdefault(obj.object_class, []).append(obj.id)
+        for object_class, ids in by_class.items():
+            words = name_key(object_class)
+            if not words:
+                continue
+            found: dict[str, int] = {}
+            for noun in dict.fromkeys(("_".join(words), words[-1])):
+                for lemma, dist in self.wordnet.categories(noun).items():
+                    found[lemma] = min(found.get(lemma, dist), dist)
+            for lemma in found:
+                key = name_key(lemma.replace("_", " ").replace("-", " "))
+                if not key or key in exact or key == words:
+                    continue
+                slot = synonyms.setdefault(key, {})
+                for oid in ids:
+                    slot[oid] = max(slot.get(oid, 0.0), KIND)
 
     def _build_events(self) -> None:
         doc_ids: dict[tuple[str, ...], int] = {}

@@ -204,6 +204,21 @@ _PLACEMENT = frozenset(
 """Activities that single out one object of the event: the thing put down, taken, drunk from."""
 
 
+ROLE_OF_PREPOSITION: dict[str, frozenset[str]] = {
+    "with": frozenset(["with", "instrument", "tool", "using", "use", "utensil", "by"]),
+    "using": frozenset(["with", "instrument", "tool", "using", "use", "utensil", "by"]),
+    "from": frozenset(["from", "source", "out"]),
+    "into": frozenset(["into", "in", "destination", "target", "container", "receive", "to"]),
+    "in": frozenset(["into", "in", "destination", "target", "container", "receive", "inside"]),
+    "to": frozenset(["to", "destination", "target", "into", "onto", "recipient"]),
+    "onto": frozenset(["onto", "on", "surface", "destination", "target", "to"]),
+    "on": frozenset(["on", "onto", "surface", "destination", "support"]),
+}
+"""The role words an annotation gives the object of a stranded preposition: "what did I cut
+the onion with?" asks for the object whose role is "with" or "instrument" (action-step
+annotations), "what did it come from?" for the "source"."""
+
+
 def role_objects(
     index: GraphIndex,
     events: Iterable[int],
@@ -211,6 +226,7 @@ def role_objects(
     exclude: set[int],
     *,
     by_role: bool = False,
+    preposition: str | None = None,
 ) -> dict[int, list[int]]:
     """Return object id → events, for objects in ``events`` whose role fits the clause's activity.
 
@@ -224,13 +240,17 @@ def role_objects(
     singles_out = by_role or any(
         concept.alternatives[0][0] & _PLACEMENT for concept in clause.concepts
     )
+    role_words = ROLE_OF_PREPOSITION.get(preposition or "", frozenset())
     fitting: dict[int, list[int]] = {}
     anyrole: dict[int, list[int]] = {}
+    by_preposition: dict[int, list[int]] = {}
     for ev in events:
         for edge in graph.edges_of_event(ev):
             if edge.kind != "role" or edge.node in exclude or edge.node not in graph.objects:
                 continue
             anyrole.setdefault(edge.node, []).append(ev)
+            if role_words and edge.role and role_words & set(edge.role.lower().split()):
+                by_preposition.setdefault(edge.node, []).append(ev)
             if singles_out and edge.role and index.text_matches(clause.concepts, edge.role) > 0:
                 fitting.setdefault(edge.node, []).append(ev)
-    return fitting or anyrole
+    return by_preposition or fitting or anyrole
