@@ -90,6 +90,34 @@ class OfflineAnswerer:
         return _render(result, modality, analysis, graph)
 
 
+_BEING_SOMEWHERE = frozenset(
+    [
+        "be",
+        "lie",
+        "sit",
+        "stand",
+        "rest",
+        "store",
+        "keep",
+        "stay",
+        "remain",
+        "leave",
+        "place",
+        "put",
+        "hold",
+        "contain",
+        "find",
+        "inside",
+        "currently",
+        "atop",
+        "top",
+    ]
+)
+"""Verbs (and words) that only say a thing is somewhere: "what is lying on the table?"."""
+
+_STATE_ALIASES = {"running": "on", "shut": "closed", "lit": "on", "opened": "open"}
+"""State words that name the same state as a device log's "on" / "closed"."""
+
 _IGNORED_COST = 0.85
 """Confidence kept per question word that matched nothing in the graph and was set aside."""
 
@@ -395,6 +423,9 @@ class _Solver:
         targets = self.target_ids()
         if a.target is not None and not a.target.generic and not targets:
             raise _UnanswerableError(f"no object in the graph matches '{a.target.text}'")
+        contents = self.contents(r)
+        if contents is not None:
+            return contents
         activity = bool(
             a.main.concepts
             or a.main.light
@@ -485,6 +516,42 @@ class _Solver:
             return sorted(chosen, key=lambda o: graph.objects[o].name)
         r.because = f"objects taking part in events {_ids(events)}"
         return sorted(used, key=lambda o: graph.objects[o].name)
+
+    def contents(self, r: _Result) -> list[int] | None:
+        """Return what rests on or in the places the question names, at its moment, or None.
+
+        "What is on the kitchen table now?", "what is stored in the cupboard?": the support and
+        containment edges of the spatial layer answer it, not the events (the things may have
+        been put there long ago). Only a question whose words say nothing but being somewhere
+        ("lie", "store", "sit") asks this.
+        """
+        a = self.a
+        places = self.place_ids()
+        if not places or a.anchor is not None or a.rank or a.order or a.nth:
+            return None
+        if any(not (c.alternatives[0][0] <= _BEING_SOMEWHERE) for c in a.main.concepts):
+            return None
+        t = self.moment()
+        graph = self.graph
+        found: dict[int, int] = {}
+        for place in places:
+            for edge in graph.children_edges(place):
+                if (
+                    edge.relation in ("on", "in")
+                    and edge.child in graph.objects
+                    and edge.valid_at(t)
+                ):
+                    found[edge.child] = edge.id
+        targets = self.target_ids()
+        if targets:
+            found = {o: e for o, e in found.items() if o in targets}
+        if not found:
+            return None
+        r.edges_used += list(found.values())
+        r.nodes_used += sorted(places)
+        names = ", ".join(graph.objects[p].name for p in sorted(places))
+        r.because = f"objects on or in {names} at {self._wall(t)} by the spatial layer"
+        return sorted(found, key=lambda o: graph.objects[o].name)
 
     def _present_objects(self) -> set[int]:
         """Return the objects the spatial layer places somewhere in the window, up to now.
@@ -965,6 +1032,15 @@ class _Solver:
             r.nodes_used += [obj.id, edge.parent]
             r.because = f"spatial edge {edge.id} puts {obj.name} in {self.graph.rooms[edge.parent].name} from {self._wall(edge.start)}"
             return
+        found = self.state_spans() if a.focus is Focus.INTERVAL and a.relation is None else None
+        if found is not None:
+            obj, spans = found
+            lo, hi = self.pick_span(spans)
+            r.time, r.interval = lo, (lo, hi)
+            r.duration = (hi - lo) / NS_PER_S
+            r.nodes_used.append(obj.id)
+            r.because = f"the state history of {obj.name} (node {obj.id}): '{a.state}' from {self._wall(lo)} to {self._wall(hi)}"
+            return
         changes = self.state_changes()
         if changes:
             t, obj = changes[0] if a.order == "first" else changes[-1]
@@ -983,9 +1059,74 @@ class _Solver:
         r.edges_used += self._edges_to_targets(event)
         r.because = f"event {_cite(event, self.tz)}"
 
+    def state_spans(self) -> tuple[ObjectNode, list[tuple[int, int]]] | None:
+        """Return the object asked about and the spans (start, end ns) it spent in the state the
+        question names ("open", "on", "running"), up to now, from its state history V^i.
+
+        "During what period was the window open?", "how long was the TV on?": a device log
+        answers these directly, whatever the events say. None when the question names no state,
+        or the object has no history of it.
+        """
+        a = self.a
+        if a.state is None or a.target is None or a.target.generic:
+            return None
+        wanted = _STATE_ALIASES.get(a.state, a.state)
+        for oid in sorted(self.target_ids(), key=lambda o: -len(self.graph.objects[o].states)):
+            obj = self.graph.objects[oid]
+            spans: list[tuple[int, int]] = []
+            samples = [x for x in obj.states if x.t <= self.now]
+            for i, sample in enumerate(samples):
+                if _STATE_ALIASES.get(sample.state.lower(), sample.state.lower()) != wanted:
+                    continue
+                if spans and spans[-1][1] == sample.t:
+                    continue
+                end = samples[i + 1].t if i + 1 < len(samples) else self.now
+                spans.append((sample.t, end))
+            merged: list[tuple[int, int]] = []
+            for lo, hi in spans:
+                if merged and lo <= merged[-1][1]:
+                    merged[-1] = (merged[-1][0], max(hi, merged[-1][1]))
+                else:
+                    merged.append((lo, hi))
+            lo_w, hi_w = self.window() or (None, None)
+            merged = [
+                (lo, hi)
+                for lo, hi in merged
+                if (lo_w is None or hi >= lo_w) and (hi_w is None or lo <= hi_w)
+            ]
+            if merged:
+                return obj, merged
+        return None
+
+    def pick_span(self, spans: list[tuple[int, int]]) -> tuple[int, int]:
+        """Return the one span a question about a single period means (n-th, first, longest,
+        else the last)."""
+        a = self.a
+        if a.rank is not None:
+            best = max if a.rank == "most" else min
+            return best(spans, key=lambda s: s[1] - s[0])
+        if a.nth is not None and abs(a.nth) <= len(spans):
+            return spans[a.nth - 1] if a.nth > 0 else spans[a.nth]
+        return spans[0] if a.order == "first" else spans[-1]
+
     def duration(self, r: _Result) -> None:
         a = self.a
         target = a.target
+        found = self.state_spans() if a.relation is None else None
+        if found is not None:
+            obj, spans = found
+            chosen = spans if (a.total or a.time.bounded) else [self.pick_span(spans)]
+            lo_w, hi_w = self.window() or (None, None)
+            total = sum(
+                min(hi, hi_w if hi_w is not None else hi)
+                - max(lo, lo_w if lo_w is not None else lo)
+                for lo, hi in chosen
+            )
+            r.duration = max(0, total) / NS_PER_S
+            r.interval = (chosen[0][0], chosen[-1][1])
+            r.nodes_used.append(obj.id)
+            r.because = f"the state history of {obj.name} (node {obj.id}): '{a.state}' for {_fmt_duration(r.duration)}"
+            return
         if self.predicate_rooms and target is not None:
             obj = self.one_object(r)
             rooms = best_rooms(a.main.rooms)

@@ -652,6 +652,8 @@ class Analyzer:
             if verdict == "filler":
                 clause.ignored.append(concept.text)
                 continue
+            if verdict == "missing" and not _noun_like(concept.text, tokens, idx):
+                verdict = "ok"  # "end up", "water the plant": a verb here, not a thing
             if verdict == "missing":
                 # the thing itself, not the activities the lexicon relates it to ("heat")
                 clause.missing.append(concept.text)
@@ -945,6 +947,20 @@ class Analyzer:
         ):
             # "what is the coffee machine doing now?": a thing's doing is its state
             a.focus = Focus.STATE
+
+
+def _noun_like(text: str, tokens: list[Token], idx: list[int]) -> bool:
+    """Return whether the word ``text`` follows a determiner or a number in the clause ("the
+    microwave", "any scissors"): read as a thing, not a verb."""
+    for pos, i in enumerate(idx):
+        if tokens[i].text == text and pos > 0:
+            before = tokens[idx[pos - 1]]
+            return (
+                before.text in _DETERMINERS
+                or before.text in ("any", "some", "no")
+                or (before.kind == "num")
+            )
+    return False
 
 
 def _stranded(tokens: list[Token], used: list[bool]) -> str | None:
