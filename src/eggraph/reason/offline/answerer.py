@@ -73,7 +73,8 @@ class OfflineAnswerer:
     def answer(self, question: str, modality: Modality, view: View, now: int) -> Answer:
         """Return the answer to ``question`` in ``modality`` over G_Q = ``view`` at ``now`` (ns)."""
         graph = view.graph
-        analysis = coerce_focus(self.engine.analysis(graph, question, now), modality)
+        read = self.engine.analysis(graph, question, now)
+        analysis = coerce_focus(read, modality)
         index = self.engine.index(graph)
         if analysis.vacuous:
             return Answer.unknown(modality, "the question names nothing the graph could answer")
@@ -81,6 +82,8 @@ class OfflineAnswerer:
             result = _Solver(analysis, view, index, now, modality).solve()
         except _UnanswerableError as reason:
             return Answer.unknown(modality, str(reason))
+        if analysis.focus is not read.focus:
+            result.confidence *= _COERCED
         if analysis.ignored:
             # each word the graph could not ground is something the answer may have missed
             result.confidence *= _IGNORED_COST ** len(analysis.ignored)
@@ -117,6 +120,17 @@ _BEING_SOMEWHERE = frozenset(
 
 _STATE_ALIASES = {"running": "on", "shut": "closed", "lit": "on", "opened": "open"}
 """State words that name the same state as a device log's "on" / "closed"."""
+
+_ABSENCE = 0.75
+"""Confidence of a "no" that rests on no matching event having been observed."""
+_COUNTED = 0.7
+"""Confidence of a count of occasions: one differently worded caption changes it."""
+_DESCRIBED = 0.6
+"""Confidence of an object list read off descriptions alone, with no event behind it."""
+_ONE_OF_MANY = 0.7
+"""Confidence of one event's time or length when several match and the question picks none."""
+_COERCED = 0.7
+"""Confidence kept when the requested modality overrode what the wording asked for."""
 
 _IGNORED_COST = 0.85
 """Confidence kept per question word that matched nothing in the graph and was set aside."""
@@ -449,6 +463,7 @@ class _Solver:
                 r.because = f"objects contained in {self._room_names(rooms)} at {self._wall(t)}"
                 return sorted(pool, key=lambda o: graph.objects[o].name)
             pool = targets if targets else set(self.view.object_ids)
+            r.confidence = min(r.confidence, _DESCRIBED)
             r.because = "objects of the graph that match the description"
             return sorted(pool, key=lambda o: graph.objects[o].name)
         if a.change is not None and not a.negated:
@@ -764,6 +779,9 @@ class _Solver:
             r.confidence = min(1.0, max(self.scores.get(e.id, 1.0) for e in events))
             r.because = f"event {_cite(events[-1], self.tz)} matches"
         else:
+            # the robot sees only part of the day: never seeing something is weaker evidence
+            # than seeing it
+            r.confidence = min(r.confidence, _ABSENCE)
             r.because = self.why_no_events()
 
     def every_day(self, r: _Result) -> None:
@@ -819,6 +837,9 @@ class _Solver:
                 )
         r.text = str(n)
         r.duration = None
+        if a.count_of == "events" or a.main.concepts:
+            # a count over events is off by one as soon as one caption words it differently
+            r.confidence = min(r.confidence, _COUNTED)
 
     def objects(self, r: _Result) -> None:
         chosen = self.select_objects(r)
@@ -1052,6 +1073,15 @@ class _Solver:
             return
         events = self.events()
         event = self.pick_event(events, r)
+        if (
+            a.focus is Focus.INTERVAL
+            and len(events) > 1
+            and a.nth is None
+            and a.order is None
+            and a.rank is None
+        ):
+            # a period asked about may span several of the matching events
+            r.confidence = min(r.confidence, _ONE_OF_MANY)
         r.time = event.end if a.endpoint == "end" else event.start
         r.interval = (event.start, event.end)
         r.duration = (event.end - event.start) / NS_PER_S
@@ -1168,6 +1198,8 @@ class _Solver:
         r.duration = (event.end - event.start) / NS_PER_S
         r.interval = (event.start, event.end)
         r.nodes_used.append(event.id)
+        if len(events) > 1 and a.nth is None and a.order is None and a.rank is None:
+            r.confidence = min(r.confidence, _ONE_OF_MANY)
         r.because = f"event {_cite(event, self.tz)} lasted {_fmt_duration(r.duration)}"
 
     def since(self, r: _Result) -> None:
