@@ -61,6 +61,36 @@ KIND = 0.8
 """Weight of an object named by its kind ("device" for a coffee machine, ``OBJECT_KINDS``)."""
 WEAK = 0.5
 SOFT = 0.5
+TROPONYM = 0.75
+"""Weight of a more specific verb of the graph for a question's verb ("chop" for "cut")."""
+_TOO_GENERAL_VERBS = frozenset(
+    [
+        "be",
+        "do",
+        "have",
+        "make",
+        "get",
+        "take",
+        "put",
+        "go",
+        "move",
+        "use",
+        "come",
+        "give",
+        "change",
+        "set",
+        "turn",
+        "run",
+        "keep",
+        "let",
+        "hold",
+        "bring",
+        "carry",
+        "leave",
+        "see",
+    ]
+)
+"""Verbs whose troponyms are half the language: their specializations are not looked up."""
 
 
 @lru_cache(maxsize=1 << 16)
@@ -454,6 +484,18 @@ class GraphIndex:
             _with_object_synonyms(alternatives)
         for hyponym in HYPERNYMS.get(" ".join(key), ()):
             alternatives.setdefault(frozenset({hyponym}), SYNONYM)
+        if (
+            len(key) == 1
+            and self.wordnet is not None
+            and key[0] not in _TOO_GENERAL_VERBS
+            and key[0] not in CATENATIVE_VERBS
+        ):
+            # "did I cut the onion?" matches "chops the onion": WordNet's ways of cutting, as
+            # far as the graph uses them
+            for way in self.wordnet.verb_specializations(key[0], senses=1, depth=1):
+                words = tuple(way.split("_"))
+                if way not in _TOO_GENERAL_VERBS and all(w in self.postings for w in words):
+                    alternatives.setdefault(frozenset(words), TROPONYM)
         if (
             len(key) == 1
             and key[0] not in self.postings

@@ -285,6 +285,26 @@ class WordNet:
             out.update(synset.lemmas)
         return frozenset(out - {word.lower().replace(" ", "_")})
 
+    def verb_specializations(self, verb: str, *, senses: int = 2, depth: int = 2) -> frozenset[str]:
+        """Return the verbs that are ways of ``verb`` ("cut" → chop, slice, dice; "clean" →
+        scrub, wipe): lemmas of its troponyms up to ``depth`` steps from its ``senses`` most
+        frequent senses, plus the other lemmas of those senses — each only where the troponym
+        is that lemma's own commonest sense (to "fill" is first to make full, not to eat)."""
+        out: set[str] = set()
+        frontier = [(s, 0) for s in self.synsets(verb, "v")[:senses]]
+        while frontier:
+            synset, dist = frontier.pop()
+            out.update(
+                lemma
+                for lemma in synset.lemmas
+                if dist == 0 or self.synsets(lemma, "v")[:1] == (synset,)
+            )
+            if dist < depth:
+                frontier.extend(
+                    (self.synset(off, pos), dist + 1) for off, pos in synset.related("~")
+                )
+        return frozenset(out - {verb})
+
     def verb_generalizations(self, verb: str, *, senses: int = 2, depth: int = 2) -> frozenset[str]:
         """Return the verbs ``verb`` is a way of ("scrub" → clean, "rinse" → wash), up to ``depth``
         hypernym steps from its ``senses`` most frequent senses, and their synonyms."""
