@@ -494,7 +494,11 @@ class GraphIndex:
             # far as the graph uses them
             for way in self.wordnet.verb_specializations(key[0], senses=1, depth=1):
                 words = tuple(way.split("_"))
-                if way not in _TOO_GENERAL_VERBS and all(w in self.postings for w in words):
+                if (
+                    way not in _TOO_GENERAL_VERBS
+                    and not any(w in PARTICLES or w in STOPWORDS for w in words)
+                    and all(w in self.postings for w in words)
+                ):
                     alternatives.setdefault(frozenset(words), TROPONYM)
         if (
             len(key) == 1
