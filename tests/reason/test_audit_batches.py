@@ -119,3 +119,15 @@ def test_a_world_survives_dump_and_load(tmp_path: Path) -> None:
         for e in again.edges_of_event(event.id)
         if e.node in again.objects
     } == {"red_mug_0": "drunk from"}
+
+
+def test_who_questions_are_never_answered_with_confidence() -> None:
+    """The graph has no person nodes, so "who" is at best read off a caption: below 0.5."""
+    from eggraph.reason.memory import Memory
+    from tests.reason.conftest import NOW, build_office_graph
+
+    memory = Memory(build_office_graph())
+    answer = memory.ask("Who made coffee with the red mug?", now=NOW)
+    assert answer.confidence < 0.5
+    assert "no people" in answer.explanation
+    assert memory.ask("Which mug was used for coffee?", now=NOW).confidence >= 0.5

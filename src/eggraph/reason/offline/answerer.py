@@ -17,6 +17,7 @@ event (§IV-B), and an object that has not been touched is still in its room.
 from __future__ import annotations
 
 import math
+import re
 from collections import Counter
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field, replace
@@ -84,6 +85,10 @@ class OfflineAnswerer:
             return Answer.unknown(modality, str(reason))
         if analysis.focus is not read.focus:
             result.confidence *= _COERCED
+        if _ASKS_WHO.match(question):
+            # the graph has no person nodes: a "who" can only be guessed from caption text
+            result.confidence = min(result.confidence, _WHO)
+            result.because += "; the graph records no people, so who it was is a guess"
         if analysis.ignored:
             # each word the graph could not ground is something the answer may have missed
             result.confidence *= _IGNORED_COST ** len(analysis.ignored)
@@ -131,6 +136,10 @@ _ONE_OF_MANY = 0.7
 """Confidence of one event's time or length when several match and the question picks none."""
 _COERCED = 0.7
 """Confidence kept when the requested modality overrode what the wording asked for."""
+
+_ASKS_WHO = re.compile(r"\W*(?:\w+\W+){0,4}?(?:who|whom|whose)\b", re.IGNORECASE)
+_WHO = 0.4
+"""Confidence cap of an answer to "who ...?": people are not nodes of the graph (§III)."""
 
 _IGNORED_COST = 0.85
 """Confidence kept per question word that matched nothing in the graph and was set aside."""
