@@ -36,6 +36,12 @@ def register(app: typer.Typer) -> None:
         no_cache: bool = typer.Option(False, "--no-cache", help="Send every LLM request anew."),
         timezone: str = typer.Option("UTC", help="Timezone of a reference file's wall times."),
         as_json: bool = typer.Option(False, "--json", help="Print the whole answer as JSON."),
+        explain: bool = typer.Option(
+            False,
+            "--explain",
+            help="Also print the question program the offline reasoner ran, and each step's "
+            "result with its ids.",
+        ),
     ) -> None:
         """Answer QUESTION from GRAPH_FILE: the value, then its explanation and evidence ids."""
         from eggraph.cli.common import configure_llm, fail_on_egg_error
@@ -60,3 +66,10 @@ def register(app: typer.Typer) -> None:
         shown = json.dumps(value, ensure_ascii=False) if not isinstance(value, str) else value
         print(shown)
         print(f"({answer.modality.value}, confidence {answer.confidence:.2f}) {answer.explanation}")
+        if explain:
+            if not answer.program:
+                print(f"program: none (the {reasoner} reasoner runs no question program)")
+                return
+            print(f"program: {answer.program}")
+            for step, line in enumerate(answer.trace, 1):
+                print(f"  {step}. {line}")

@@ -65,6 +65,9 @@ class Answer:
         evidence: ids of the nodes and edges the answer rests on.
         explanation: one sentence citing the evidence ids.
         usage: token counts and other accounting (LLM reasoners fill it; empty offline).
+        program: the question program the offline reasoner ran (``reason.offline.program``),
+            printed; empty for reasoners that run none.
+        trace: one line per program node evaluated, with the ids it produced, in order.
     """
 
     value: Any
@@ -73,6 +76,8 @@ class Answer:
     evidence: tuple[int, ...] = ()
     explanation: str = ""
     usage: dict[str, int] = field(default_factory=dict)
+    program: str = ""
+    trace: tuple[str, ...] = ()
 
     @classmethod
     def unknown(cls, modality: Modality, reason: str) -> Answer:
@@ -88,6 +93,8 @@ class Answer:
             "evidence": list(self.evidence),
             "explanation": self.explanation,
             "usage": dict(self.usage),
+            "program": self.program,
+            "trace": list(self.trace),
         }
 
 

@@ -30,6 +30,7 @@ from eggraph.reason.offline.engine import OfflineEngine
 from eggraph.reason.offline.grounding import Concept, GraphIndex
 from eggraph.reason.offline.intent import Analysis, Focus
 from eggraph.reason.offline.lexicon import COLOURS, MATERIALS, PATTERNS
+from eggraph.reason.offline.program import Choose, Program, Relate, Scan, compile_program
 from eggraph.reason.offline.selection import (
     anchor_events,
     best_candidates,
@@ -79,10 +80,16 @@ class OfflineAnswerer:
         index = self.engine.index(graph)
         if analysis.vacuous:
             return Answer.unknown(modality, "the question names nothing the graph could answer")
+        program = compile_program(analysis, graph.timezone)
+        solver = _Solver(analysis, program, view, index, now, modality)
         try:
-            result = _Solver(analysis, view, index, now, modality).solve()
+            result = solver.solve()
         except _UnanswerableError as reason:
-            return Answer.unknown(modality, str(reason))
+            return replace(
+                Answer.unknown(modality, str(reason)),
+                program=str(program),
+                trace=tuple(solver.trace),
+            )
         if analysis.focus is not read.focus:
             result.confidence *= _COERCED
         if _ASKS_WHO.match(question):
@@ -95,7 +102,11 @@ class OfflineAnswerer:
             result.because += "; set aside, matching nothing: " + ", ".join(
                 f"'{w}'" for w in analysis.ignored
             )
-        return _render(result, modality, analysis, graph)
+        return replace(
+            _render(result, modality, analysis, graph),
+            program=str(program),
+            trace=tuple(solver.trace),
+        )
 
 
 _BEING_SOMEWHERE = frozenset(
@@ -178,10 +189,27 @@ def coerce_focus(a: Analysis, modality: Modality) -> Analysis:
 
 
 class _Solver:
+    """Evaluates a question ``Program`` over G_Q: each node's module is a method below.
+
+    ``solve`` runs the root ``Query``'s projection (``yesno``, ``count``, ``objects``, ...);
+    a projection that needs events evaluates the program's event node (``events``: a ``Scan``,
+    or a ``Relate`` of two scans) and, for one occasion, its ``Choose`` (``pick_event``). Each
+    evaluation appends a line with its result ids to ``trace``.
+    """
+
     def __init__(
-        self, a: Analysis, view: View, index: GraphIndex, now: int, modality: Modality
+        self,
+        a: Analysis,
+        program: Program,
+        view: View,
+        index: GraphIndex,
+        now: int,
+        modality: Modality,
     ) -> None:
         self.a = a
+        self.program = program
+        self.trace: list[str] = []
+        self._events: list[EventNode] | None = None
         self.view = view
         self.index = index
         self.graph = index.graph
@@ -208,7 +236,22 @@ class _Solver:
     # -- events satisfying the question --------------------------------------------------------
 
     def events(self) -> list[EventNode]:
-        """Return the events of G_Q that satisfy the main clause and the anchor relation."""
+        """Evaluate the program's event node: a ``Scan`` of the main clause, related to the
+        anchor's scan when the program holds a ``Relate``. Evaluated once, then cached."""
+        if self._events is None:
+            node = self.program.root.events
+            if isinstance(node, Choose):
+                node = node.source
+            if isinstance(node, Relate):
+                events = self._relate(self.scan(node.events), node)
+                self.trace.append(f"{node} -> events {_ids(events)}")
+            else:
+                events = self.scan(node) if node is not None else []
+            self._events = events
+        return self._events
+
+    def scan(self, node: Scan | None) -> list[EventNode]:
+        """Evaluate a ``Scan`` of the main clause: the matching events of G_Q up to now."""
         a = self.a
         scores = clause_events(
             a.main,
@@ -243,12 +286,12 @@ class _Solver:
                 if _gap(nearest, a.time.point) <= 10 * 60 * NS_PER_S:
                     at = [nearest]
             events = at
-        if a.relation is not None and a.anchor is not None:
-            events = self._relate(events)
         self.scores = scores
+        self.trace.append(f"{node} -> events {_ids(events)}")
         return events
 
-    def _relate(self, events: list[EventNode]) -> list[EventNode]:
+    def _relate(self, events: list[EventNode], node: Relate) -> list[EventNode]:
+        """Evaluate a ``Relate``: keep the events before/after/during the anchor occasions."""
         a = self.a
         anchors = sorted(
             (
@@ -263,31 +306,27 @@ class _Solver:
                 "the event the question refers to (before/after/while) is not in the graph"
             )
         self.anchor_ids = [e.id for e in anchors]
-        many = a.focus in (Focus.YESNO, Focus.COUNT) and not a.immediate
-        chosen = (
-            anchors
-            if many
-            else [anchors[0] if a.order == "first" and not a.immediate else anchors[-1]]
-        )
+        self.trace.append(f"{node.anchor} -> anchor events {_ids(anchors)}")
+        chosen = {"all": anchors, "first": anchors[:1], "last": anchors[-1:]}[node.anchors]
         anchor_set = {e.id for e in anchors}
         kept: dict[int, EventNode] = {}
         for anchor in chosen:
-            if a.relation == "after":
+            if node.relation == "after":
                 later = [
                     e
                     for e in events
                     if e.id not in anchor_set and e.start >= anchor.start and e.end >= anchor.end
                 ]
-                if a.immediate:
+                if node.immediate:
                     later = later[:1]
                 kept.update((e.id, e) for e in later)
-            elif a.relation == "before":
+            elif node.relation == "before":
                 earlier = [
                     e
                     for e in events
                     if e.id not in anchor_set and e.end <= anchor.end and e.start <= anchor.start
                 ]
-                if a.immediate:
+                if node.immediate:
                     earlier = earlier[-1:]
                 kept.update((e.id, e) for e in earlier)
             else:
@@ -298,10 +337,18 @@ class _Solver:
         return sorted(kept.values(), key=lambda e: (e.start, e.id))
 
     def pick_event(self, events: list[EventNode], r: _Result) -> EventNode:
-        """Return the one event a question about a single occasion means."""
-        a = self.a
+        """Evaluate the ``Choose`` node (or, without one, the best-matching occasion): the one
+        event a question about a single occasion means."""
         if not events:
             raise _UnanswerableError(self.why_no_events())
+        chosen = self._pick(events, r)
+        node = self.program.root.events
+        how = node.how if isinstance(node, Choose) else "best match"
+        self.trace.append(f"choose({how}) -> event {chosen.id}")
+        return chosen
+
+    def _pick(self, events: list[EventNode], r: _Result) -> EventNode:
+        a = self.a
         if a.rank is not None and a.rank_by == "duration":
             longest = max(events, key=_length)
             return longest if a.rank == "most" else min(events, key=_length)
@@ -595,7 +642,13 @@ class _Solver:
         }
 
     def one_object(self, r: _Result) -> ObjectNode:
-        """Return the single object the question is about (merged with its activity if any)."""
+        """Evaluate the ``Target``: the single object the question is about (merged with its
+        activity if any)."""
+        obj = self._one_object(r)
+        self.trace.append(f"target -> {obj.name} (node {obj.id})")
+        return obj
+
+    def _one_object(self, r: _Result) -> ObjectNode:
         a = self.a
         targets = self.target_ids()
         if a.target is None or a.target.generic:
@@ -699,6 +752,10 @@ class _Solver:
             Focus.STATE: self.state,
         }[a.focus]
         handler(r)
+        shown = r.nodes if r.nodes is not None else r.text
+        self.trace.append(
+            f"{self.program.root.kind} -> {str(shown)[:120]!r} (nodes {_short(r.nodes_used)})"
+        )
         return r
 
     def yesno(self, r: _Result) -> None:
@@ -1480,6 +1537,11 @@ def _cite(event: EventNode, tz: str) -> str:
 def _ids(events: Sequence[EventNode]) -> str:
     ids = [str(e.id) for e in events]
     return ", ".join(ids[:8]) + (f" and {len(ids) - 8} more" if len(ids) > 8 else "")
+
+
+def _short(ids: Sequence[int]) -> str:
+    shown = [str(i) for i in dict.fromkeys(ids)]
+    return ", ".join(shown[:8]) + (f" and {len(shown) - 8} more" if len(shown) > 8 else "")
 
 
 def _clock(t: int, tz: str) -> str:

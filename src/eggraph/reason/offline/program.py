@@ -1,0 +1,239 @@
+"""Question programs: what the offline reasoner runs, as data a person can read.
+
+A question is read once (``intent.Analysis``) and compiled here into a small typed program, in
+the shape visual-reasoning benchmarks settled on (CLEVR's functional programs, CLEVRER's event
+filters and orders, STAR's stored programs): a tree of modules, each a function of the graph
+and its inputs —
+
+- ``Scan``: the events of G_Q that satisfy a clause: an activity (concepts read from the
+  question, matched against summaries s_T and roles d^i_T), objects, rooms, a time window or an
+  instant (§IV-B's F^T, F^L, F^O, F^E inputs, as I_Q);
+- ``Relate``: the events of one scan before, after or during those of another (the anchor),
+  immediately or not, against every anchor occasion or only the first or last;
+- ``Choose``: one occasion of a set: the n-th, the first, the last, the longest, the best match;
+- ``Target``: the object the question is about (a mention grounded to object ids);
+- ``Query``: what the answer projects out of its inputs — existence, a count, objects, a room,
+  a place, a time, an interval, a duration, a state, an appearance, an activity, a history —
+  with its modifiers (quantifier, negation, total, the role of a stranded preposition).
+
+``str(program)`` prints the tree (``egg ask --explain``); the answerer evaluates it node by node
+(``answerer._Solver.evaluate``) and records each node's result ids in a trace, so an answer can
+be followed from the question to the records it rests on.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from eggraph.clock import format_wall
+from eggraph.reason.offline.intent import Analysis, Clause, Focus, Mention
+
+
+@dataclass(frozen=True)
+class Scan:
+    """The events satisfying a clause (activity, objects, rooms, window, instant)."""
+
+    activity: tuple[str, ...] = ()
+    objects: tuple[str, ...] = ()
+    rooms: tuple[str, ...] = ()
+    window: str | None = None
+    at: str | None = None
+    light: bool = False
+    missing: tuple[str, ...] = ()
+    ignored: tuple[str, ...] = ()
+    clause: str = "main"
+
+    @property
+    def empty(self) -> bool:
+        """Return whether the scan restricts nothing (every event of G_Q)."""
+        return not (
+            self.activity or self.objects or self.rooms or self.window or self.at or self.light
+        )
+
+    def __str__(self) -> str:
+        args = []
+        if self.activity:
+            args.append("activity=" + "+".join(repr(c) for c in self.activity))
+        elif self.light:
+            args.append("activity=any")
+        if self.objects:
+            args.append("objects=" + "|".join(repr(o) for o in self.objects))
+        if self.rooms:
+            args.append("rooms=" + "|".join(repr(r) for r in self.rooms))
+        if self.window:
+            args.append(f"window={self.window}")
+        if self.at:
+            args.append(f"at={self.at}")
+        if self.missing:
+            args.append("missing=" + "|".join(repr(m) for m in self.missing))
+        if self.ignored:
+            args.append("ignored=" + "|".join(repr(w) for w in self.ignored))
+        return f"scan({', '.join(args)})"
+
+
+@dataclass(frozen=True)
+class Relate:
+    """The events of ``events`` before/after/during the occasions of ``anchor``."""
+
+    relation: str
+    events: Scan
+    anchor: Scan
+    immediate: bool = False
+    anchors: str = "last"  # which anchor occasions count: "all", "first", "last"
+
+    def __str__(self) -> str:
+        how = f"{'immediately ' if self.immediate else ''}{self.relation}"
+        return f"relate({how}, {self.events}, anchor={self.anchor}, anchors={self.anchors})"
+
+
+@dataclass(frozen=True)
+class Choose:
+    """One occasion of ``source``: "nth 2", "nth -1", "first", "last", "longest", ..."""
+
+    how: str
+    source: Scan | Relate
+
+    def __str__(self) -> str:
+        return f"choose({self.how}, {self.source})"
+
+
+@dataclass(frozen=True)
+class Target:
+    """The object the question is about: a mention and how many objects it grounds to."""
+
+    mention: str
+    candidates: int
+    generic: bool = False
+
+    def __str__(self) -> str:
+        if self.generic:
+            return f"target(any {self.mention!r})"
+        return (
+            f"target({self.mention!r}, {self.candidates} candidate{'s' * (self.candidates != 1)})"
+        )
+
+
+@dataclass(frozen=True)
+class Query:
+    """The projection that makes the answer: ``kind`` (a ``Focus`` value) over its inputs."""
+
+    kind: str
+    modality: str
+    events: Scan | Relate | Choose | None = None
+    target: Target | None = None
+    modifiers: tuple[str, ...] = ()
+
+    def __str__(self) -> str:
+        shown = [
+            self.target,
+            None if isinstance(self.events, Scan) and self.events.empty else self.events,
+        ]
+        args = [str(x) for x in shown if x is not None]
+        args += list(self.modifiers)
+        return f"{self.kind}({', '.join(args)}) -> {self.modality}"
+
+
+@dataclass(frozen=True)
+class Program:
+    """A compiled question: its root ``Query`` (and, through it, every other node)."""
+
+    root: Query
+    notes: tuple[str, ...] = field(default=())
+
+    def __str__(self) -> str:
+        return str(self.root)
+
+
+def compile_program(a: Analysis, tz: str) -> Program:
+    """Return the program of a read question ``a`` (times printed in zone ``tz``)."""
+    main = _scan(a.main, a, tz)
+    source: Scan | Relate = main
+    if a.relation is not None and a.anchor is not None:
+        anchors = (
+            "all"
+            if a.focus.value in ("yesno", "count") and not a.immediate
+            else ("first" if a.order == "first" and not a.immediate else "last")
+        )
+        source = Relate(a.relation, main, _scan(a.anchor, a, tz, anchor=True), a.immediate, anchors)
+    how = _choice(a)
+    events: Scan | Relate | Choose = Choose(how, source) if how is not None else source
+    target = None
+    if a.target is not None:
+        target = Target(a.target.text, len(a.target.candidates), a.target.generic)
+    modifiers = _modifiers(a) + _moment_modifier(a, tz)
+    return Program(Query(a.focus.value, a.modality.value, events, target, modifiers))
+
+
+def _scan(clause: Clause, a: Analysis, tz: str, *, anchor: bool = False) -> Scan:
+    time = a.anchor_time if anchor else a.time
+    window = at = None
+    if time is not None:
+        if time.start is not None or time.end is not None:
+            lo = format_wall(time.start, tz) if time.start is not None else "start"
+            hi = format_wall(time.end, tz) if time.end is not None else "now"
+            window = f"{lo}..{hi}"
+        elif time.ever:
+            window = "ever"
+        if time.point is not None and (anchor or (time.start is None and a.focus in _AT_EVENT)):
+            at = format_wall(time.point, tz)
+    return Scan(
+        activity=tuple(c.text for c in clause.concepts),
+        objects=tuple(m.text for m in clause.mentions if not m.generic and not _is_target(m, a)),
+        rooms=tuple(clause.room_words),
+        window=window,
+        at=at,
+        light=clause.light,
+        missing=tuple(clause.missing),
+        ignored=tuple(clause.ignored),
+        clause="anchor" if anchor else "main",
+    )
+
+
+_AT_EVENT = frozenset(
+    [Focus.ACTIVITY, Focus.OBJECT, Focus.ROOM, Focus.YESNO, Focus.INTERVAL, Focus.DURATION]
+)
+"""Foci whose instant picks the event in progress then; the others read the state at it."""
+
+
+def _is_target(mention: Mention, a: Analysis) -> bool:
+    return a.target is not None and mention is a.target
+
+
+def _choice(a: Analysis) -> str | None:
+    if a.rank is not None and a.rank_by == "duration":
+        return "longest" if a.rank == "most" else "shortest"
+    if a.nth is not None:
+        return f"nth {a.nth}"
+    return a.order
+
+
+def _modifiers(a: Analysis) -> tuple[str, ...]:
+    out = []
+    if a.rank is not None and a.rank_by == "count":
+        out.append(f"rank={a.rank} often")
+    if a.every:
+        out.append(f"every={a.every}")
+    if a.negated:
+        out.append("negated")
+    if a.total:
+        out.append("total")
+    if a.seen:
+        out.append("seen")
+    if a.state:
+        out.append(f"state={a.state!r}")
+    if a.change:
+        out.append(f"became={a.change!r}")
+    if a.stranded:
+        out.append(f"role={a.stranded!r}")
+    if a.focus.value == "count" and a.count_of != "objects":
+        out.append(f"count_of={a.count_of}")
+    if a.focus.value in ("time", "interval") and a.endpoint != "start":
+        out.append(f"endpoint={a.endpoint}")
+    return tuple(out)
+
+
+def _moment_modifier(a: Analysis, tz: str) -> tuple[str, ...]:
+    """Return the instant a projection reads the state at ("where was X at 15:30"), if any."""
+    if a.time.point is not None and a.focus not in _AT_EVENT:
+        return (f"at={format_wall(a.time.point, tz)}",)
+    return ()

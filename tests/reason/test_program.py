@@ -1,0 +1,98 @@
+"""Question programs: compiled from the reading, printed, evaluated with a trace of ids."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+from typer.testing import CliRunner
+
+from eggraph.cli import app
+from eggraph.clock import parse_wall
+from eggraph.formats import save
+from eggraph.graph import EventGroundingGraph
+from eggraph.reason.memory import Memory
+from eggraph.reason.offline import OfflineEngine
+from eggraph.reason.offline.program import Choose, Relate, Scan, compile_program
+from tests.reason.conftest import NOW, TZ
+
+
+def _program(graph: EventGroundingGraph, question: str) -> object:
+    analysis = OfflineEngine().analysis(graph, question, parse_wall(NOW, TZ))
+    return compile_program(analysis, TZ)
+
+
+def test_an_anchored_question_compiles_to_a_relation_of_two_scans(
+    office_graph: EventGroundingGraph,
+) -> None:
+    """ "right after making coffee": the main scan related to the anchor's, immediately."""
+    program = _program(office_graph, "What did I do right after making coffee?")
+    node = program.root.events  # type: ignore[attr-defined]
+    assert isinstance(node, Relate)
+    assert node.relation == "after" and node.immediate and node.anchors == "last"
+    assert node.anchor.activity == ("making coffee",)
+    assert str(program).startswith("activity(relate(immediately after")
+
+
+def test_ordinals_and_ranks_compile_to_a_choice(office_graph: EventGroundingGraph) -> None:
+    """The n-th occasion, the longest one: a ``Choose`` over the scan."""
+    second = _program(office_graph, "When did I make coffee for the second time?")
+    node = second.root.events  # type: ignore[attr-defined]
+    assert isinstance(node, Choose) and node.how == "nth 2" and isinstance(node.source, Scan)
+    longest = _program(office_graph, "What was my longest phone call?").root.events  # type: ignore[attr-defined]
+    assert isinstance(longest, Choose) and longest.how == "longest"
+
+
+def test_words_the_graph_lacks_are_printed_as_missing_or_ignored(
+    office_graph: EventGroundingGraph,
+) -> None:
+    """A thing never observed is 'missing' (it vetoes); a filler word is 'ignored'."""
+    assert "missing='microwave'" in str(_program(office_graph, "Did I use the microwave?"))
+    assert "ignored='session'" in str(_program(office_graph, "When was my last coffee session?"))
+
+
+@pytest.mark.parametrize(
+    ("question", "steps"),
+    [
+        ("When did I make coffee for the second time?", ["scan(", "choose(nth 2) -> event"]),
+        ("Where is the red mug?", ["target -> red_mug_0", "location -> 'coffee room'"]),
+        ("What did I do right after making coffee?", ["anchor events", "relate(", "choose("]),
+    ],
+)
+def test_the_answer_carries_its_program_and_trace(
+    office_graph: EventGroundingGraph, question: str, steps: list[str]
+) -> None:
+    """Every step the answer rests on is in the trace, in order, with ids."""
+    answer = Memory(office_graph).ask(question, now=NOW)
+    assert answer.program
+    trace = list(answer.trace)
+    at = 0
+    for step in steps:
+        found = [i for i, line in enumerate(trace) if step in line and i >= at]
+        assert found, f"{step!r} not in {trace}"
+        at = found[0]
+
+
+def test_egg_ask_explain_prints_the_program(
+    office_graph: EventGroundingGraph, tmp_path: Path
+) -> None:
+    """``egg ask --explain``: the answer, then the program and its numbered steps."""
+    path = tmp_path / "office.json"
+    save(office_graph, path)
+    out = CliRunner().invoke(
+        app,
+        [
+            "ask",
+            str(path),
+            "When did I make coffee for the second time?",
+            "--now",
+            NOW,
+            "--explain",
+        ],
+    )
+    assert out.exit_code == 0, out.output
+    lines = out.output.splitlines()
+    assert lines[0] == "2025-07-15 13:00:00"
+    assert lines[2].startswith("program: time(choose(nth 2, scan(activity='make coffee')))")
+    assert lines[3].startswith("  1. scan(activity='make coffee') -> events")
+    assert any(line.startswith("  2. choose(nth 2) -> event") for line in lines)
