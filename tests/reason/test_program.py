@@ -96,3 +96,18 @@ def test_egg_ask_explain_prints_the_program(
     assert lines[2].startswith("program: time(choose(nth 2, scan(activity='make coffee')))")
     assert lines[3].startswith("  1. scan(activity='make coffee') -> events")
     assert any(line.startswith("  2. choose(nth 2) -> event") for line in lines)
+
+
+def test_between_two_occasions_keeps_what_happened_in_between(
+    office_graph: EventGroundingGraph,
+) -> None:
+    """ "between X and Y" relates to two scans; "between my two X" to the last pair of X."""
+    two = _program(office_graph, "What did I do between making coffee and washing the mug?")
+    node = two.root.events  # type: ignore[attr-defined]
+    assert isinstance(node, Relate) and node.relation == "between" and node.until is not None
+    memory = Memory(office_graph)
+    answer = memory.ask("What did I do between my two coffees?", now=NOW)
+    (related,) = [line for line in answer.trace if line.startswith("relate(between")]
+    assert related.endswith("-> events 25")  # between the last two coffee occasions, 24 and 26
+    once = memory.ask("What did I do between the two times I made coffee yesterday?", now=NOW)
+    assert once.confidence == 0  # one coffee that day: nothing to look between

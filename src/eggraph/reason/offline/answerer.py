@@ -307,6 +307,8 @@ class _Solver:
             )
         self.anchor_ids = [e.id for e in anchors]
         self.trace.append(f"{node.anchor} -> anchor events {_ids(anchors)}")
+        if node.relation == "between":
+            return self._between(events, anchors, node)
         chosen = {"all": anchors, "first": anchors[:1], "last": anchors[-1:]}[node.anchors]
         anchor_set = {e.id for e in anchors}
         kept: dict[int, EventNode] = {}
@@ -335,6 +337,39 @@ class _Solver:
                 )
         self.chosen_anchor = chosen[-1]
         return sorted(kept.values(), key=lambda e: (e.start, e.id))
+
+    def _between(
+        self, events: list[EventNode], anchors: list[EventNode], node: Relate
+    ) -> list[EventNode]:
+        """Keep the events strictly between an anchor occasion and the next closing one: of
+        ``node.until`` when the question names two clauses, else the next occasion of the same
+        anchor ("between my two lunches"); the latest such pair when there are several."""
+        opening = _occasions(anchors)
+        if node.until is not None:
+            closing = _occasions(
+                sorted(
+                    (
+                        self.graph.events[e]
+                        for e in anchor_events(self.a, self.view, self.index, second=True)
+                        if self.graph.events[e].start <= self.now
+                    ),
+                    key=lambda e: (e.start, e.id),
+                )
+            )
+            self.trace.append(f"{node.until} -> closing events {_ids(closing)}")
+        else:
+            closing = opening[1:]
+        pairs = [
+            (a, next(b for b in closing if b.start >= a.end))
+            for a in opening
+            if any(b.start >= a.end for b in closing)
+        ]
+        if not pairs:
+            raise _UnanswerableError("no pair of occasions to look between was observed")
+        lo, hi = pairs[-1]
+        self.chosen_anchor = lo
+        fence = {e.id for e in anchors} | {hi.id}
+        return [e for e in events if e.id not in fence and e.start >= lo.end and e.end <= hi.start]
 
     def pick_event(self, events: list[EventNode], r: _Result) -> EventNode:
         """Evaluate the ``Choose`` node (or, without one, the best-matching occasion): the one
@@ -377,11 +412,7 @@ class _Solver:
         second of two captions of the same brewing).
         """
         n = self.a.nth or 1
-        occasions: list[EventNode] = []
-        for e in events:
-            if occasions and e.start <= occasions[-1].end:
-                continue
-            occasions.append(e)
+        occasions = _occasions(events)
         if abs(n) > len(occasions) or n == 0:
             raise _UnanswerableError(
                 f"the question asks for occasion {n} but only {len(occasions)} were observed"
@@ -1331,7 +1362,7 @@ class _Solver:
             a.order is not None
             or a.rank is not None
             or a.time.point is not None
-            or (a.relation is not None and a.relation != "during")
+            or (a.relation is not None and a.relation not in ("during", "between"))
             or len(events) == 1
         )
         if single:
@@ -1574,6 +1605,17 @@ def _room_containing(
     if not graph.rooms:
         return None
     return min(graph.rooms.values(), key=lambda rm: math.dist(rm.position[:2], position[:2])).id
+
+
+def _occasions(events: Sequence[EventNode]) -> list[EventNode]:
+    """Return the time-sorted events with each run of overlapping ones kept once (its first):
+    one occasion described by several captions."""
+    out: list[EventNode] = []
+    for e in events:
+        if out and e.start <= out[-1].end:
+            continue
+        out.append(e)
+    return out
 
 
 def _merge_overlaps(events: Sequence[EventNode]) -> list[EventNode]:

@@ -186,6 +186,8 @@ _RELATIONS: dict[tuple[str, ...], tuple[str, bool]] = {
     ("following",): ("after", False),
     ("afterwards",): ("after", False),
     ("while",): ("during", False),
+    ("between",): ("between", False),
+    ("in", "between"): ("between", False),
     ("during",): ("during", False),
     ("when",): ("during", False),
     ("earlier", "than"): ("before", False),
@@ -400,7 +402,8 @@ class Analysis:
     time: TimeExpr
     main: Clause
     anchor: Clause | None = None
-    relation: str | None = None  # "before", "after", "during"
+    anchor2: Clause | None = None  # "between <anchor> and <anchor2>"
+    relation: str | None = None  # "before", "after", "during", "between"
     anchor_time: TimeExpr | None = None  # a time said inside the anchor clause, for it alone
     immediate: bool = False
     order: str | None = None  # "first", "last"
@@ -481,6 +484,7 @@ class Analyzer:
             spoken = [skip + i for i, tok in enumerate(body) if tok.kind != "punct"]
             focus_info["wh_at"] = spoken[wh_word] if wh_word < len(spoken) else None
         relation, immediate, anchor_range = _find_relation(tokens, used, skip, focus)
+        anchor2: Clause | None = None
         main_idx = [i for i in range(len(tokens)) if not used[i] and not _in(i, anchor_range)]
         drop = _TIME_META if focus.value in _TIME_FOCI else frozenset()
         if focus.value in _TIME_FOCI and re.search(
@@ -493,6 +497,15 @@ class Analyzer:
         anchor = None
         if anchor_range is not None:
             anchor_idx = [i for i in range(*anchor_range) if not used[i]]
+            if relation == "between":
+                # "between filling the can and watering the pots": two anchors; "between my two
+                # calls": two occasions of one
+                cut = next((k for k, i in enumerate(anchor_idx) if tokens[i].text == "and"), None)
+                if cut is not None and cut + 1 < len(anchor_idx):
+                    second = self._clause(tokens, anchor_idx[cut + 1 :], drop)
+                    if not second.empty:
+                        anchor2 = second
+                        anchor_idx = anchor_idx[:cut]
             anchor = self._clause(tokens, anchor_idx, drop)
             said = {tokens[i].lemma for i in anchor_idx} | {tokens[i].text for i in anchor_idx}
             seen_only = not (anchor.concepts or anchor.rooms or anchor.light) and bool(
@@ -523,6 +536,7 @@ class Analyzer:
             main_time,
             main,
             anchor=anchor,
+            anchor2=anchor2,
             relation=relation,
             immediate=immediate,
             anchor_time=anchor_time,

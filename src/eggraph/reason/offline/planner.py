@@ -47,15 +47,17 @@ class OfflinePlanner:
         index = self.engine.index(graph)
         window = time_window(analysis, index.longest_event)
         if analysis.anchor is not None:
-            anchors = anchor_events(analysis, graph.view(), index)
+            anchors = anchor_events(analysis, graph.view(), index) | anchor_events(
+                analysis, graph.view(), index, second=True
+            )
             if anchors:
                 lo = min(graph.events[e].start for e in anchors)
                 hi = max(graph.events[e].end for e in anchors)
                 start = window.start if window else None
                 end = window.end if window else None
-                if analysis.relation == "after":
+                if analysis.relation in ("after", "between"):
                     start = lo if start is None else max(start, lo)
-                elif analysis.relation == "before":
+                if analysis.relation in ("before", "between"):
                     end = hi if end is None else min(end, hi)
                 if start is not None and end is not None and end < start:
                     start, end = end, start
@@ -90,7 +92,7 @@ class OfflinePlanner:
             return frozenset(), frozenset()  # answered from the spatial layer alone
         anchors: set[int] = set()
         if a.anchor is not None:
-            anchors = anchor_events(a, view, index)
+            anchors = anchor_events(a, view, index) | anchor_events(a, view, index, second=True)
             if not anchors:
                 # "after X" when X never happened: nothing qualifies
                 return frozenset(), frozenset()

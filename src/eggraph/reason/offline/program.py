@@ -73,17 +73,21 @@ class Scan:
 
 @dataclass(frozen=True)
 class Relate:
-    """The events of ``events`` before/after/during the occasions of ``anchor``."""
+    """The events of ``events`` before/after/during the occasions of ``anchor``, or between
+    an occasion of ``anchor`` and the next of ``until`` (without ``until``: between the last two
+    occasions of ``anchor``, "between my two phone calls")."""
 
     relation: str
     events: Scan
     anchor: Scan
     immediate: bool = False
     anchors: str = "last"  # which anchor occasions count: "all", "first", "last"
+    until: Scan | None = None  # "between <anchor> and <until>"
 
     def __str__(self) -> str:
         how = f"{'immediately ' if self.immediate else ''}{self.relation}"
-        return f"relate({how}, {self.events}, anchor={self.anchor}, anchors={self.anchors})"
+        until = f", until={self.until}" if self.until is not None else ""
+        return f"relate({how}, {self.events}, anchor={self.anchor}{until}, anchors={self.anchors})"
 
 
 @dataclass(frozen=True)
@@ -154,7 +158,12 @@ def compile_program(a: Analysis, tz: str) -> Program:
             if a.focus.value in ("yesno", "count") and not a.immediate
             else ("first" if a.order == "first" and not a.immediate else "last")
         )
-        source = Relate(a.relation, main, _scan(a.anchor, a, tz, anchor=True), a.immediate, anchors)
+        until = _scan(a.anchor2, a, tz, anchor=True) if a.anchor2 is not None else None
+        if a.relation == "between":
+            anchors = "pair"
+        source = Relate(
+            a.relation, main, _scan(a.anchor, a, tz, anchor=True), a.immediate, anchors, until
+        )
     how = _choice(a)
     events: Scan | Relate | Choose = Choose(how, source) if how is not None else source
     target = None

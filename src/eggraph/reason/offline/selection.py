@@ -157,9 +157,11 @@ def clause_events(
     return scores
 
 
-def anchor_events(a: Analysis, view: View, index: GraphIndex) -> set[int]:
-    """Return the events of ``view`` that the anchor clause ("after I made coffee") names."""
-    if a.anchor is None:
+def anchor_events(a: Analysis, view: View, index: GraphIndex, *, second: bool = False) -> set[int]:
+    """Return the events of ``view`` that the anchor clause ("after I made coffee") names, or,
+    with ``second``, the closing clause of "between <anchor> and <second>"."""
+    clause = a.anchor2 if second else a.anchor
+    if clause is None:
         return set()
     time = a.anchor_time or a.time
     window = None
@@ -167,8 +169,8 @@ def anchor_events(a: Analysis, view: View, index: GraphIndex) -> set[int]:
         window = (time.start, time.end)
     elif time.point is not None:
         window = (time.point - index.longest_event, time.point + index.longest_event)
-    found = clause_events(a.anchor, view, index, window=window)
-    return set(found) if (a.anchor.concepts or a.anchor.mentions or a.anchor.rooms) else set()
+    found = clause_events(clause, view, index, window=window)
+    return set(found) if (clause.concepts or clause.mentions or clause.rooms) else set()
 
 
 _PLACEMENT = frozenset(
