@@ -23,17 +23,17 @@ AUDITS = Path(__file__).parent / "audits"
 BATCHES = sorted(AUDITS.glob("batch_*.json"))
 
 FLOORS = {
-    "batch_a1": 0.67,
+    "batch_a1": 0.69,
     "batch_a2": 0.65,
-    "batch_a3": 0.69,
+    "batch_a3": 0.71,
     "batch_b1": 0.40,
-    "batch_b2": 0.58,
+    "batch_b2": 0.60,
     "batch_b3": 0.61,
-    "batch_c1": 0.55,
+    "batch_c1": 0.57,
     "batch_c2": 0.40,
     "batch_c3": 0.58,
-    "batch_d1": 0.54,
-    "batch_d2": 0.52,
+    "batch_d1": 0.60,
+    "batch_d2": 0.54,
 }
 """Mean score over each batch's answerable questions, as reached (first contact is lower)."""
 

@@ -36,6 +36,7 @@ from eggraph.reason.offline.selection import (
     best_candidates,
     best_rooms,
     clause_events,
+    involves,
     role_objects,
     room_is_predicate,
 )
@@ -90,6 +91,7 @@ class OfflineAnswerer:
                 program=str(program),
                 trace=tuple(solver.trace),
             )
+        result.confidence = min(result.confidence, solver.match_cap)
         if analysis.focus is not read.focus:
             result.confidence *= _COERCED
         if _ASKS_WHO.match(question):
@@ -152,6 +154,11 @@ _ASKS_WHO = re.compile(r"\W*(?:\w+\W+){0,4}?(?:who|whom|whose)\b", re.IGNORECASE
 _WHO = 0.4
 """Confidence cap of an answer to "who ...?": people are not nodes of the graph (§III)."""
 
+FULL_MATCH = 0.85
+"""Match score from which an event's description counts as matched in full (a synonym scores
+0.85). Below it — a fuzzy match, a caption missing one of a long description's concepts
+(``grounding.PARTIAL``) — the best score caps the answer's confidence."""
+
 _IGNORED_COST = 0.85
 """Confidence kept per question word that matched nothing in the graph and was set aside."""
 
@@ -209,6 +216,7 @@ class _Solver:
         self.a = a
         self.program = program
         self.trace: list[str] = []
+        self.match_cap = 1.0
         self._events: list[EventNode] | None = None
         self.view = view
         self.index = index
@@ -288,6 +296,10 @@ class _Solver:
             events = at
         self.scores = scores
         self.trace.append(f"{node} -> events {_ids(events)}")
+        if a.main.concepts and events:
+            # a description matched only in part caps what can be promised about it
+            best = max(scores.get(e.id, 0.0) for e in events)
+            self.match_cap = 1.0 if best >= FULL_MATCH else best
         return events
 
     def _relate(self, events: list[EventNode], node: Relate) -> list[EventNode]:
@@ -309,6 +321,8 @@ class _Solver:
         self.trace.append(f"{node.anchor} -> anchor events {_ids(anchors)}")
         if node.relation == "between":
             return self._between(events, anchors, node)
+        if node.relation == "whenever":
+            return self._whenever(events, anchors)
         chosen = {"all": anchors, "first": anchors[:1], "last": anchors[-1:]}[node.anchors]
         anchor_set = {e.id for e in anchors}
         kept: dict[int, EventNode] = {}
@@ -337,6 +351,25 @@ class _Solver:
                 )
         self.chosen_anchor = chosen[-1]
         return sorted(kept.values(), key=lambda e: (e.start, e.id))
+
+    def _whenever(self, events: list[EventNode], anchors: list[EventNode]) -> list[EventNode]:
+        """ "Each time X, did I Y?": the events of the main clause that follow an anchor
+        occasion before the next one — all of them when every occasion was followed, none
+        when one was not (a universal over the anchor's occasions)."""
+        occasions = _occasions(anchors)
+        fence = {e.id for e in anchors}
+        kept: list[EventNode] = []
+        unmet: list[EventNode] = []
+        for i, anchor in enumerate(occasions):
+            until = occasions[i + 1].start if i + 1 < len(occasions) else self.now
+            after = [e for e in events if e.id not in fence and anchor.start <= e.start <= until]
+            (kept.extend(after) if after else unmet.append(anchor))
+        self.trace.append(
+            f"each of {len(occasions)} anchor occasions followed? "
+            + ("yes" if not unmet else f"no: after {_ids(unmet)} nothing matched")
+        )
+        self.chosen_anchor = occasions[-1]
+        return [] if unmet else sorted(kept, key=lambda e: (e.start, e.id))
 
     def _between(
         self, events: list[EventNode], anchors: list[EventNode], node: Relate
@@ -811,6 +844,15 @@ class _Solver:
         if a.every == "day":
             self.every_day(r)
             return
+        if (
+            a.every == "time"
+            and target is not None
+            and not target.generic
+            and (a.main.concepts or a.main.light)
+            and a.relation is None
+        ):
+            self.every_time(r)
+            return
         if a.state is not None and target is not None and not a.main.concepts:
             obj = self.one_object(r)
             state = _state_at(obj, self.moment())
@@ -900,6 +942,36 @@ class _Solver:
             f"matching events on every observed day ({', '.join(sorted(observed))}): {_ids(events)}"
             if not missed
             else f"no matching event on {', '.join(missed)}"
+        )
+
+    def every_time(self, r: _Result) -> None:
+        """Answer "did I always use X when ...?": every occasion of the activity, found without
+        requiring X, must involve X."""
+        a = self.a
+        target = a.target
+        assert target is not None
+        without = replace(a.main, mentions=[m for m in a.main.mentions if m is not target])
+        scores = clause_events(
+            without, self.view, self.index, rooms=not self.predicate_rooms, window=self.window()
+        )
+        occasions = sorted(
+            (self.graph.events[e] for e in scores if self.graph.events[e].start <= self.now),
+            key=lambda e: (e.start, e.id),
+        )
+        if not occasions:
+            raise _UnanswerableError(self.why_no_events())
+        objects = best_candidates(target)
+        missed = [e for e in occasions if not involves(self.graph, e.id, objects)]
+        r.boolean = (not missed) != a.negated
+        r.nodes_used += [e.id for e in (missed or occasions)[-3:]]
+        self.trace.append(
+            f"every occasion {_ids(occasions)} involves {target.text}? "
+            + ("yes" if not missed else f"no: {_ids(missed)}")
+        )
+        r.because = (
+            f"all {len(occasions)} occasions involve {target.text}"
+            if not missed
+            else f"{len(missed)} of {len(occasions)} occasions do not involve {target.text}: {_ids(missed)}"
         )
 
     def count(self, r: _Result) -> None:

@@ -61,6 +61,10 @@ KIND = 0.8
 """Weight of an object named by its kind ("device" for a coffee machine, ``OBJECT_KINDS``)."""
 WEAK = 0.5
 SOFT = 0.5
+PARTIAL = 0.7
+"""Factor on the score of a document that misses one of a long description's concepts."""
+_PARTIAL_FROM = 3
+"""How many required concepts a description needs before one may be missing."""
 TROPONYM = 0.75
 """Weight of a more specific verb of the graph for a question's verb ("chop" for "cut")."""
 _TOO_GENERAL_VERBS = frozenset(
@@ -664,11 +668,24 @@ class GraphIndex:
         candidates = set(per_concept[0][1])
         for _, weights in per_concept[1:]:
             candidates &= weights.keys()
+        partial = False
+        if not candidates and len(per_concept) >= _PARTIAL_FROM:
+            # a long description ("the kids left their shoes lying in the hallway") rarely has
+            # every word in one caption: a document missing one concept still matches, weaker
+            counts: dict[int, int] = {}
+            for _, weights in per_concept:
+                for d in weights:
+                    counts[d] = counts.get(d, 0) + 1
+            candidates = {d for d, k in counts.items() if k == len(per_concept) - 1}
+            partial = True
         for weights, rival_docs in soft:
             candidates = {d for d in candidates if d in weights or d not in rival_docs}
         n = len(per_concept) + len(soft)
+        factor = PARTIAL if partial else 1.0
         return {
-            d: (sum(w[d] for _, w in per_concept) + sum(w.get(d, SOFT) for w, _ in soft)) / n
+            d: factor
+            * (sum(w.get(d, 0.0) for _, w in per_concept) + sum(w.get(d, SOFT) for w, _ in soft))
+            / n
             for d in candidates
         }
 

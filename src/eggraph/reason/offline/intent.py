@@ -187,6 +187,9 @@ _RELATIONS: dict[tuple[str, ...], tuple[str, bool]] = {
     ("afterwards",): ("after", False),
     ("while",): ("during", False),
     ("between",): ("between", False),
+    ("each", "time"): ("whenever", False),
+    ("every", "time"): ("whenever", False),
+    ("whenever",): ("whenever", False),
     ("in", "between"): ("between", False),
     ("during",): ("during", False),
     ("when",): ("during", False),
@@ -548,6 +551,11 @@ class Analyzer:
         analysis.present = bool(focus_info.get("present"))
         analysis.count_of = str(focus_info.get("count_of", "objects"))
         self._selectors(analysis, tokens, main_idx, words)
+        if relation == "whenever" and (main.concepts or main.light):
+            analysis.every = None  # the quantifier is the relation: after each anchor occasion
+        elif relation == "whenever":
+            # "whenever I typed, was it on the desk?": a state during each occasion
+            analysis.relation = "during"
         analysis.change = _state_change(tokens, main_idx, copular=_copular(body, analysis))
         analysis.definite = _definite_activity(tokens, main_idx, main)
         analysis.stranded = _stranded(tokens, used)

@@ -161,6 +161,8 @@ def compile_program(a: Analysis, tz: str) -> Program:
         until = _scan(a.anchor2, a, tz, anchor=True) if a.anchor2 is not None else None
         if a.relation == "between":
             anchors = "pair"
+        elif a.relation == "whenever":
+            anchors = "all"
         source = Relate(
             a.relation, main, _scan(a.anchor, a, tz, anchor=True), a.immediate, anchors, until
         )
