@@ -23,7 +23,7 @@ AUDITS = Path(__file__).parent / "audits"
 BATCHES = sorted(AUDITS.glob("batch_*.json"))
 
 FLOORS = {
-    "batch_a1": 0.69,
+    "batch_a1": 0.74,
     "batch_a2": 0.65,
     "batch_a3": 0.71,
     "batch_b1": 0.40,

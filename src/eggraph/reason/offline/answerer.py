@@ -1426,7 +1426,7 @@ class _Solver:
             pick = top[0][0] if a.rank == "most" else top[-1][0]
             chosen = [e for e in events if _canonical(e.summary) == pick]
             event = chosen[-1]
-            r.text = event.summary
+            r.text = self._told(event)
             r.nodes_used += [e.id for e in chosen]
             r.because = f"{len(chosen)} events {_ids(chosen)} share this summary"
             return
@@ -1439,7 +1439,7 @@ class _Solver:
         )
         if single:
             event = self.pick_event(events, r)
-            r.text = event.summary
+            r.text = self._told(event)
             r.time = event.start
             r.interval = (event.start, event.end)
             r.nodes_used.append(event.id)
@@ -1452,6 +1452,18 @@ class _Solver:
         r.time = shown[-1].start
         r.interval = (shown[0].start, shown[-1].end)
         r.because = f"events {_ids(shown)}"
+
+    def _told(self, event: EventNode) -> str:
+        """Return an event as an activity answer: its summary, then the objects it involved by
+        name — a caption says "the silver notebook computer" where a person says "laptop"."""
+        names = [
+            _spoken_object(self.graph.objects[e.node])
+            for e in self.graph.edges_of_event(event.id)
+            if e.kind == "role" and e.node in self.graph.objects
+        ]
+        said = event.summary.strip()
+        missing = [n for n in dict.fromkeys(names) if n.lower() not in said.lower()]
+        return f"{said} ({', '.join(missing)})" if missing else said
 
     def history(self, r: _Result) -> None:
         obj = self.one_object(r)
