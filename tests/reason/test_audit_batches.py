@@ -23,14 +23,15 @@ AUDITS = Path(__file__).parent / "audits"
 BATCHES = sorted(AUDITS.glob("batch_*.json"))
 
 FLOORS = {
-    "batch_a1": 0.74,
+    "batch_a1": 0.76,
     "batch_a2": 0.65,
-    "batch_a3": 0.71,
+    "batch_a3": 0.73,
+    "batch_a4": 0.75,
     "batch_b1": 0.40,
     "batch_b2": 0.60,
     "batch_b3": 0.61,
-    "batch_c1": 0.57,
-    "batch_c2": 0.40,
+    "batch_c1": 0.60,
+    "batch_c2": 0.41,
     "batch_c3": 0.58,
     "batch_d1": 0.60,
     "batch_d2": 0.54,
@@ -73,8 +74,8 @@ def test_confidence_separates_right_from_wrong(scored: dict[str, list[AuditRow]]
     right answers above wrong ones (AUROC) — far from the issue's 0.95 / 0.90, but held."""
     rows = [r for batch in scored.values() for r in batch]
     figures = calibration(rows)
-    assert figures["accuracy_at"] is not None and figures["accuracy_at"] >= 0.76
-    assert figures["auroc"] is not None and figures["auroc"] >= 0.75
+    assert figures["accuracy_at"] is not None and figures["accuracy_at"] >= 0.80
+    assert figures["auroc"] is not None and figures["auroc"] >= 0.76
 
 
 def test_an_unanswerable_question_is_right_only_when_the_answer_says_unsure() -> None:

@@ -846,8 +846,7 @@ class _Solver:
             return
         if (
             a.every == "time"
-            and target is not None
-            and not target.generic
+            and ((target is not None and not target.generic) or a.main.rooms)
             and (a.main.concepts or a.main.light)
             and a.relation is None
         ):
@@ -945,33 +944,38 @@ class _Solver:
         )
 
     def every_time(self, r: _Result) -> None:
-        """Answer "did I always use X when ...?": every occasion of the activity, found without
-        requiring X, must involve X."""
+        """Answer "did I always use X when ...?" / "were all my calls in the office?": every
+        occasion of the activity, found without requiring X (or the room), must involve X (or
+        have happened in the room)."""
         a = self.a
-        target = a.target
-        assert target is not None
+        target = a.target if a.target is not None and not a.target.generic else None
         without = replace(a.main, mentions=[m for m in a.main.mentions if m is not target])
-        scores = clause_events(
-            without, self.view, self.index, rooms=not self.predicate_rooms, window=self.window()
-        )
+        in_rooms = best_rooms(a.main.rooms) if a.main.rooms else set()
+        scores = clause_events(without, self.view, self.index, rooms=False, window=self.window())
         occasions = sorted(
             (self.graph.events[e] for e in scores if self.graph.events[e].start <= self.now),
             key=lambda e: (e.start, e.id),
         )
         if not occasions:
             raise _UnanswerableError(self.why_no_events())
-        objects = best_candidates(target)
-        missed = [e for e in occasions if not involves(self.graph, e.id, objects)]
+        objects = best_candidates(target) if target is not None else set()
+        missed = [
+            e
+            for e in occasions
+            if (objects and not involves(self.graph, e.id, objects))
+            or (in_rooms and e.room not in in_rooms)
+        ]
+        what = target.text if target is not None else self._room_names(in_rooms)
         r.boolean = (not missed) != a.negated
         r.nodes_used += [e.id for e in (missed or occasions)[-3:]]
         self.trace.append(
-            f"every occasion {_ids(occasions)} involves {target.text}? "
+            f"every occasion {_ids(occasions)} with {what}? "
             + ("yes" if not missed else f"no: {_ids(missed)}")
         )
         r.because = (
-            f"all {len(occasions)} occasions involve {target.text}"
+            f"all {len(occasions)} occasions with {what}"
             if not missed
-            else f"{len(missed)} of {len(occasions)} occasions do not involve {target.text}: {_ids(missed)}"
+            else f"{len(missed)} of {len(occasions)} occasions not with {what}: {_ids(missed)}"
         )
 
     def count(self, r: _Result) -> None:
@@ -1432,6 +1436,7 @@ class _Solver:
             return
         single = (
             a.order is not None
+            or a.nth is not None
             or a.rank is not None
             or a.time.point is not None
             or (a.relation is not None and a.relation not in ("during", "between"))

@@ -213,6 +213,8 @@ _ORDINALS: dict[str, int] = {
 }
 """Ordinals beyond first and last; "second to last" / "penultimate" count from the end."""
 _FROM_END = frozenset(["last", "final", "latest"])
+_RANK_WORDS = frozenset(["longest", "shortest", "fewest", "least", "most"])
+"""Superlatives read as a rank (``Analysis.rank``), never as an activity word."""
 _QUANTIFIERS = frozenset(["every", "each", "always", "daily", "both", "all", "single"])
 """Quantifier words: they say how many occasions must hold, not what happened."""
 _TOTAL_WORDS = frozenset(["total", "altogether", "overall", "combined", "spend", "spent", "sum"])
@@ -624,6 +626,7 @@ class Analyzer:
                 or lem in _ORDER_LAST
                 or lem in _ORDINALS
                 or lem in _QUANTIFIERS
+                or tok.text in _RANK_WORDS
                 or lem in NUMBER_WORDS
                 or (lem == "day" and i > 0 and tokens[i - 1].lemma in _QUANTIFIERS)
                 or lem in _TOTAL_WORDS
@@ -889,6 +892,8 @@ class Analyzer:
                 a.every = "day"
             elif word == "always" or (word in ("every", "each") and nxt in ("time", "occasion")):
                 a.every = a.every or "time"
+            elif word == "all" and pos <= 2 and a.focus is Focus.YESNO:
+                a.every = a.every or "time"  # "were all my calls in the office?"
             if word in NEGATIONS:
                 a.negated = True
         if a.rank is not None and ({"time", "long"} & set(texts)) and a.focus is not Focus.TIME:
