@@ -22,7 +22,9 @@ from eggraph.reason.offline.selection import (
     anchor_events,
     best_candidates,
     constraint_rooms,
+    involves,
     is_static,
+    mentions_word,
     needs_history,
 )
 
@@ -142,6 +144,7 @@ class OfflinePlanner:
         window = time_window(a, index.longest_event)
         lo = window.start if window is not None else None
         hi = now if window is None or window.end is None else min(window.end, now)
+        landmarks = [m for m in a.landmarks if m.candidates]
         if lo is not None:
             lo -= index.longest_event  # an event may start before the window it ends in
         found: set[int] = set()
@@ -155,6 +158,11 @@ class OfflinePlanner:
                 continue
             if targets and not any(e.node in targets for e in graph.edges_of_event(ev)):
                 continue
+            if not all(
+                involves(graph, ev, best_candidates(m)) or mentions_word(index, ev, m)
+                for m in landmarks
+            ):
+                continue  # "the last thing I wiped with the rag": the rag's wipes, not any
             found.add(ev)
             if len(found) >= _KEEP_EXTREMES:
                 break

@@ -245,6 +245,12 @@ def parse_time(text: str, now: int, tz: str) -> TimeExpr:
             point = now - int(seconds * NS_PER_S)
     for _m in scan.find(r"\b(?:earlier|so far)\s+today\b|\btoday\s+so\s+far\b"):
         start, end = at(today, 0), now
+    for m in scan.find(r"\b(?:(this|last|past|previous|the)\s+)?week-?ends?\b"):
+        # the latest Saturday–Sunday up to today ("last weekend" on a weekend: the one before)
+        saturday = today - timedelta(days=(today.weekday() - 5) % 7)
+        if m.group(1) in ("last", "past", "previous") and today.weekday() >= 5:
+            saturday -= timedelta(days=7)
+        set_days(saturday, saturday + timedelta(days=2))
     for m in scan.find(r"\b(this|last|past|previous)\s+(week|month)\b"):
         if m.group(2) == "week":
             monday = today - timedelta(days=today.weekday())
@@ -374,6 +380,14 @@ def parse_time(text: str, now: int, tz: str) -> TimeExpr:
         tod_point = _afternoon_guess(int(m.group(1))) * 60.0
 
     # -- combine ----------------------------------------------------------------------------
+    if (
+        tod_point is not None
+        and tod_lo is not None
+        and tod_hi is not None
+        and not tod_lo <= tod_point <= tod_hi
+        and tod_lo <= tod_point + 12 * 60 <= tod_hi
+    ):
+        tod_point += 12 * 60  # "in the evening around 8" is 20:00
     spans = tuple(sorted(scan.used))
     if tod_lo is not None or tod_hi is not None or tod_point is not None:
         if day_lo is None:
