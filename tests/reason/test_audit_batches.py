@@ -30,11 +30,14 @@ FLOORS = {
     "batch_b1": 0.40,
     "batch_b2": 0.60,
     "batch_b3": 0.61,
+    "batch_b4": 0.53,
     "batch_c1": 0.60,
     "batch_c2": 0.41,
     "batch_c3": 0.58,
+    "batch_c4": 0.54,
     "batch_d1": 0.60,
     "batch_d2": 0.54,
+    "batch_d3": 0.67,
 }
 """Mean score over each batch's answerable questions, as reached (first contact is lower)."""
 
