@@ -1142,16 +1142,23 @@ class _Solver:
             )
 
     def _before_last_move(self, obj: ObjectNode) -> int:
-        """Return an instant just before ``obj`` entered the last room it was in (up to the
-        question's moment): where it came from. An object that never moved came from its room.
-        """
+        """Return an instant just before ``obj`` came to the last room or support it was in (up
+        to the question's moment): where it came from — the fridge the milk was in before it
+        stood on the counter, the room before it was carried. An object that never moved came
+        from where it is."""
         limit = self.moment()
-        starts = sorted(
+        rooms = sorted(
             e.start
             for e in self.graph.parent_edges(obj.id)
             if e.parent in self.graph.rooms and e.start <= limit
         )
-        return starts[-1] - 1 if len(starts) > 1 else limit
+        supports = sorted(
+            e.start
+            for e in self.graph.parent_edges(obj.id)
+            if e.parent in self.graph.objects and e.relation in ("on", "in") and e.start <= limit
+        )
+        moves = [starts[-1] for starts in (rooms, supports) if len(starts) > 1]
+        return max(moves) - 1 if moves else limit
 
     def _carried_off(self, obj: ObjectNode, t: int) -> tuple[EventNode, str] | None:
         """Return the object's last event before ``t`` if it took the object out of view.

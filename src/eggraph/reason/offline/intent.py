@@ -480,7 +480,12 @@ class Analyzer:
             used[i] = True
         for i in range(skip, len(tokens) - 1):
             after = tokens[i + 2].text if i + 2 < len(tokens) else ""
-            if tokens[i].text == "up" and tokens[i + 1].text == "to" and after in _IDIOM_END:
+            timed = i + 2 < len(tokens) and used[i + 2]  # "up to an hour ago": the time follows
+            if (
+                tokens[i].text == "up"
+                and tokens[i + 1].text == "to"
+                and (after in _IDIOM_END or timed)
+            ):
                 used[i] = used[i + 1] = True  # "what was I up to?": doing, not an "up" event
         focus_info: dict[str, object] = {}
         focus, default_modality = _detect_focus(body, focus_info, yesno)
