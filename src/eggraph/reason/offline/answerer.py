@@ -28,7 +28,7 @@ from eggraph.graph import EventGroundingGraph, EventNode, ObjectNode, SpatialEdg
 from eggraph.reason.base import Answer, Modality, unknown_value
 from eggraph.reason.offline.engine import OfflineEngine
 from eggraph.reason.offline.grounding import Concept, GraphIndex
-from eggraph.reason.offline.intent import Analysis, Focus
+from eggraph.reason.offline.intent import MOTION, Analysis, Focus
 from eggraph.reason.offline.lexicon import COLOURS, MATERIALS, PATTERNS
 from eggraph.reason.offline.program import Choose, Program, Relate, Scan, compile_program
 from eggraph.reason.offline.selection import (
@@ -1015,7 +1015,7 @@ class _Solver:
             r.confidence = min(r.confidence, _COUNTED)
 
     def objects(self, r: _Result) -> None:
-        chosen = self.select_objects(r)
+        chosen = self.came_from(r) or self.select_objects(r)
         r.nodes = [self.graph.objects[o].name for o in chosen]
         r.nodes_used = chosen + [n for n in r.nodes_used if n not in chosen]
         r.text = ", ".join(r.nodes) if r.nodes else "none"
@@ -1140,6 +1140,28 @@ class _Solver:
             r.because = (
                 f"event {_cite(event, self.tz)} is the last one of {obj.name} (node {obj.id})"
             )
+
+    def came_from(self, r: _Result) -> list[int]:
+        """Return the support or container a named object came from ("where did the new tube
+        come from?" → the tube box), when the question asks for an object in that sense; []
+        otherwise."""
+        a = self.a
+        motion = all(c.alternatives[0][0] <= MOTION for c in a.main.concepts)
+        if a.stranded != "from" or not motion or a.target is None or a.target.generic:
+            return []
+        targets = self.target_ids()
+        if len(targets) != 1:
+            return []
+        obj = self.graph.objects[next(iter(targets))]
+        t = self._before_last_move(obj)
+        support = self.support_at(obj, t)
+        if support is None:
+            return []
+        edge, holder = support
+        r.edges_used.append(edge.id)
+        r.nodes_used.append(obj.id)
+        r.because = f"{obj.name} was {edge.relation} {holder.name} before it last moved (spatial edge {edge.id})"
+        return [holder.id]
 
     def _before_last_move(self, obj: ObjectNode) -> int:
         """Return an instant just before ``obj`` came to the last room or support it was in (up
