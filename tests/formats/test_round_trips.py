@@ -131,6 +131,22 @@ def test_reference_times_do_not_depend_on_the_machine_timezone(
             '"position": [1, null, 2]}}',
             "events[0].position: expected [x, y, z] or three nulls",
         ),
+        (
+            '{"format": "eggraph", "version": 1, "events": {"id": [0], "start": [0], '
+            '"end": [1000000000000000000000000000000]}}',
+            "events[id=0]: time 1000000000000000000000000000000 ns is outside the 64-bit range",
+        ),
+        (
+            '{"format": "eggraph", "version": 1, "objects": {"id": [1], "name": ["b"], '
+            '"object_class": ["mug"], "positions": [1], "position_t": [-1e30], '
+            '"position_xyz": [0, 0, 0]}}',
+            "objects['b'].positions: time -1000000000000000019884624838656 ns is outside",
+        ),
+        (
+            '{"format": "eggraph", "version": 1, "events": {"id": [0], "start": [0], "end": [0], '
+            '"position": [1, Infinity, 2]}}',
+            "events[id=0].position: non-finite coordinate inf",
+        ),
         ('{"hello": 1}', "not a graph file"),
     ],
 )

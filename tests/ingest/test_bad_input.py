@@ -10,6 +10,7 @@ import pytest
 import yaml
 from egg_synth import BLUE, RED, Square, SynthDataset
 
+from eggraph.errors import EggError
 from eggraph.ingest import BuildReport, build_graph
 
 
@@ -250,3 +251,20 @@ def test_a_graph_with_a_broken_build_record_is_refused(tmp_path: Path) -> None:
     graph.attributes["ingested"] = ["not", "a", "mapping"]
     with pytest.raises(DatasetError, match="build record is not a mapping"):
         build_graph(tmp_path, graph=graph, timezone="UTC", progress=False)
+
+
+@pytest.mark.parametrize("name", ["camera.yaml", "scene.yaml", "object_captions.json"])
+def test_a_dataset_file_that_is_not_utf8_is_one_error_naming_it(tmp_path: Path, name: str) -> None:
+    two_events(tmp_path)
+    (tmp_path / name).write_bytes(b"fx: \xff\xfe 500\n")
+    with pytest.raises(EggError, match=f"{name}: (cannot read|not UTF-8)"):
+        build_graph(tmp_path, progress=False)
+
+
+def test_an_event_yaml_that_is_not_utf8_skips_only_that_event(tmp_path: Path) -> None:
+    _, _, bad = two_events(tmp_path)
+    bad.write_bytes(b"location: k\xff\xfeitchen\n")
+    report = build(tmp_path)
+    assert report.events_added == 1
+    (skipped,) = report.skipped
+    assert "not UTF-8" in skipped.reason

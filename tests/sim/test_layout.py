@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import csv
 import json
+import os
 from pathlib import Path
 
 import cv2
@@ -66,24 +67,29 @@ def test_event_yamls_have_exactly_the_reference_keys_and_types(rendered: Path) -
             assert _polygon_ok(entry["first_mask"], TINY_CAMERA.width, TINY_CAMERA.height)
 
 
-def test_paths_are_relative_to_the_root_and_frame_ids_index_files_and_odometry(
+def _reference_join(event_yaml: Path, reference: str) -> Path:
+    """Join a path of an event YAML as the reference loader does: to the YAML's own folder
+    (``os.path.join(os.path.dirname(yaml_file), value)``)."""
+    return Path(os.path.join(os.path.dirname(event_yaml), reference))  # noqa: PTH118, PTH120
+
+
+def test_paths_resolve_the_reference_way_and_frame_ids_index_files_and_odometry(
     rendered: Path,
 ) -> None:
     for path in iter_event_yamls(rendered):
         event = yaml.safe_load(path.read_text())
-        batch = path.parent.name
-        assert event["image_path"] == f"{batch}/{path.stem}"
-        assert event["image_odometry_file"] == f"{batch}/image_odometry.json"
-        assert (rendered / event["clip_path"]).is_dir()
-        odometry = json.loads((rendered / event["image_odometry_file"]).read_text())
+        assert event["image_path"] == path.stem
+        assert event["image_odometry_file"] == "image_odometry.json"
+        assert event["clip_path"] == f"{path.stem}/color"
+        for key in ("clip_path", "image_path", "image_odometry_file"):
+            assert _reference_join(path, event[key]).exists(), (path, key)
+        assert _reference_join(path, event["clip_path"]).is_dir()
+        image_dir = _reference_join(path, event["image_path"])
+        odometry = json.loads(_reference_join(path, event["image_odometry_file"]).read_text())
         stamps = []
         for frame in range(event["from_frame"], event["to_frame"] + 1):
-            colour = cv2.imread(
-                str(rendered / event["image_path"] / "color" / f"color_frame_{frame:04d}.png")
-            )
-            depth = np.load(
-                rendered / event["image_path"] / "depth" / f"depth_frame_{frame:04d}.npy"
-            )
+            colour = cv2.imread(str(image_dir / "color" / f"color_frame_{frame:04d}.png"))
+            depth = np.load(image_dir / "depth" / f"depth_frame_{frame:04d}.npy")
             assert colour is not None and colour.shape == (TINY_CAMERA.height, TINY_CAMERA.width, 3)
             assert depth.dtype == np.float32 and depth.shape == colour.shape[:2]
             assert (depth == 0).any() and (depth > 0).mean() > 0.5

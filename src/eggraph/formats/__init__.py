@@ -15,6 +15,7 @@ from eggraph.errors import FormatError
 from eggraph.formats.io import read_json, write_atomic
 from eggraph.formats.native import dumps_native, is_native, native_to_graph
 from eggraph.formats.reference import graph_to_reference, is_reference, reference_to_graph
+from eggraph.formats.sanity import check_loaded
 from eggraph.graph import EventGroundingGraph
 
 Writer = Callable[[EventGroundingGraph], str]
@@ -43,14 +44,17 @@ def load(path: str | Path, *, timezone: str = "UTC") -> EventGroundingGraph:
     doc = read_json(path)
     kind = detect_format(doc)
     if kind == "native":
-        return native_to_graph(doc, file=path)
-    if kind == "reference":
-        return reference_to_graph(doc, timezone=timezone, file=path)
-    raise FormatError(
-        "not a graph file: expected a native header {'format': 'eggraph'} or the reference's "
-        "'nodes.object_nodes'/'nodes.event_nodes'",
-        file=path,
-    )
+        graph = native_to_graph(doc, file=path)
+    elif kind == "reference":
+        graph = reference_to_graph(doc, timezone=timezone, file=path)
+    else:
+        raise FormatError(
+            "not a graph file: expected a native header {'format': 'eggraph'} or the "
+            "reference's 'nodes.object_nodes'/'nodes.event_nodes'",
+            file=path,
+        )
+    check_loaded(graph, path)
+    return graph
 
 
 def save(graph: EventGroundingGraph, path: str | Path, format: str = "native") -> None:

@@ -14,8 +14,8 @@ optical frame). An event YAML names its frames and objects::
 
 Colour frames are ``<image_path>/color/color_frame_NNNN.png`` and depth frames
 ``<image_path>/depth/depth_frame_NNNN.npy`` (float32 metres, 0 = no return). Relative paths in an
-event YAML are looked up beside the YAML, then in its batch's parent (the dataset root), so a
-dataset can be moved as a whole.
+event YAML are looked up beside the YAML (the reference's convention), then in its batch's parent
+(the dataset root: older simulator output), so a dataset can be moved as a whole.
 
 ``truth.json`` is never read here: it is the simulator's answer key, for measuring only.
 """
@@ -270,15 +270,20 @@ def depth_frame(image_dir: Path, frame: int) -> Path:
 def resolve(reference: str, event_path: Path) -> Path:
     """Return the file ``reference`` names, seen from the event YAML at ``event_path``.
 
-    Absolute paths are taken as they are; relative ones are tried in the dataset root (the batch
-    folder's parent, as the simulator writes them), then beside the YAML; the first that exists
-    wins, else the root-relative one (for the error message).
+    Absolute paths are taken as they are; relative ones are tried beside the YAML first (the
+    reference implementation joins them to the YAML's folder, and so does ``egg sim``), then in
+    the dataset root (the batch folder's parent: datasets the simulator wrote before it followed
+    the reference); the first that exists wins. When neither does, the error names the one the
+    path's own convention points to: root-relative when it starts with the batch folder's name.
     """
     path = Path(reference)
     if path.is_absolute():
         return path
-    candidates = [event_path.parent.parent / path, event_path.parent / path]
-    return next((c for c in candidates if c.exists()), candidates[0])
+    beside, in_root = event_path.parent / path, event_path.parent.parent / path
+    for candidate in (beside, in_root):
+        if candidate.exists():
+            return candidate
+    return in_root if path.parts[:1] == (event_path.parent.name,) else beside
 
 
 @dataclass(frozen=True)

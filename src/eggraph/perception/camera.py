@@ -111,8 +111,12 @@ def load_camera(path: str | Path) -> CameraIntrinsics:
     path = Path(path)
     try:
         data = yaml.safe_load(path.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise DatasetError("no such camera file", file=path) from None
     except OSError as err:
-        raise DatasetError(f"cannot read camera file: {err.strerror}", file=path) from err
+        raise DatasetError(f"cannot read camera file: {err.strerror or err}", file=path) from err
+    except UnicodeDecodeError as err:
+        raise DatasetError(f"not UTF-8 text: {err}", file=path) from err
     except yaml.YAMLError as err:
-        raise DatasetError(f"not valid YAML: {err}", file=path) from err
+        raise DatasetError(f"not valid YAML: {err}".replace("\n", " "), file=path) from err
     return CameraIntrinsics.from_mapping(data, file=path)

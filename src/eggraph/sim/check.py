@@ -102,6 +102,13 @@ class CheckReport:
         return sorted(self.errors, key=lambda e: -e.surface_error_m)[:count]
 
 
+def _beside(event_yaml: Path, reference: str) -> Path:
+    """Return the file an event YAML names: relative to the YAML's folder (the reference's way),
+    else to the dataset root (datasets written before the simulator followed it)."""
+    beside = event_yaml.parent / reference
+    return beside if beside.exists() else event_yaml.parent.parent / reference
+
+
 def _load_yaml(path: Path) -> Any:
     try:
         return yaml.safe_load(path.read_text(encoding="utf-8"))
@@ -171,7 +178,7 @@ def check_dataset(root: Path, tolerance_m: float = DEFAULT_TOLERANCE_M) -> Check
             "no event YAMLs to check (was the dataset written without rendering?)", file=root
         )
     report = CheckReport(events=len(yamls), tolerance_m=tolerance_m)
-    odometry_cache: dict[str, Any] = {}
+    odometry_cache: dict[Path, Any] = {}
     height, width = int(camera["height"]), int(camera["width"])
     for path in yamls:
         event = _load_yaml(path)
@@ -180,9 +187,9 @@ def check_dataset(root: Path, tolerance_m: float = DEFAULT_TOLERANCE_M) -> Check
         activity = observations.get(relative)
         if activity is None:
             raise DatasetError("no activity in truth.json maps to this event", file=path)
-        odometry_file = event["image_odometry_file"]
+        odometry_file = _beside(path, event["image_odometry_file"])
         if odometry_file not in odometry_cache:
-            odometry_cache[odometry_file] = _load_json(root / odometry_file)
+            odometry_cache[odometry_file] = _load_json(odometry_file)
         odometry = odometry_cache[odometry_file]
         surfaces = activity["observation"]["objects"]
         involved = {i["name"]: i for i in activity["involved"]}
@@ -194,7 +201,8 @@ def check_dataset(root: Path, tolerance_m: float = DEFAULT_TOLERANCE_M) -> Check
                 if expected is None:
                     report.skipped += 1
                     continue
-                depth_file = root / event["image_path"] / "depth" / f"depth_frame_{frame:04d}.npy"
+                image_dir = _beside(path, event["image_path"])
+                depth_file = image_dir / "depth" / f"depth_frame_{frame:04d}.npy"
                 try:
                     depth = np.load(depth_file, allow_pickle=False)
                 except (OSError, ValueError) as err:

@@ -1,6 +1,8 @@
 """``simulate``: a seeded world, the person's days, the robot's observations, written to disk.
 
-The dataset folder (all paths inside files are relative to this DATASET ROOT)::
+The dataset folder (paths in an event YAML are relative to the YAML's own folder, its batch, as
+the reference implementation's loader joins them; every other path in a file is relative to this
+DATASET ROOT)::
 
     DIR/README.txt                 what is where, and the conventions below
     DIR/camera.yaml                fx, fy, cx, cy, width, height
@@ -17,9 +19,9 @@ The dataset folder (all paths inside files are relative to this DATASET ROOT)::
     DIR/questions.jsonl            richer records (see ``eggraph.sim.questions``)
     DIR/observations.jsonl         only with ``render=False``: one record per observed event
 
-An event YAML holds ``clip_path`` (the event's colour-frame folder: no video is encoded),
-``image_path`` (the event's frame folder ``batch_<d>/event_<n>``), ``image_odometry_file``
-(``batch_<d>/image_odometry.json``), ``from_frame``/``to_frame`` (int frame ids), ``location``
+An event YAML holds ``clip_path`` (the event's colour-frame folder ``event_<n>/color``: no video
+is encoded), ``image_path`` (the event's frame folder ``event_<n>``), ``image_odometry_file``
+(``image_odometry.json``, the batch's), ``from_frame``/``to_frame`` (int frame ids), ``location``
 (room name), ``event_description`` (the event caption), ``first_person_mask`` (polygon of the
 person at ``from_frame``) and ``objects_of_interest`` ``{name: {object_class, first_frame,
 last_frame, first_mask, last_mask, description}}``, where ``description`` is the object's role in
@@ -520,9 +522,10 @@ class _Writer:
         objects_of_interest, surfaces, unseen = self._masks(activity, rendered, frame_ids)
         person = mask_to_polygon(rendered[0].instance == PERSON_INSTANCE)
         record = {
-            "clip_path": f"{batch_name}/{event}/color",
-            "image_path": f"{batch_name}/{event}",
-            "image_odometry_file": f"{batch_name}/image_odometry.json",
+            # Relative to the event YAML's own folder (the batch), as the reference resolves them.
+            "clip_path": f"{event}/color",
+            "image_path": event,
+            "image_odometry_file": "image_odometry.json",
             "from_frame": frame_ids[0],
             "to_frame": frame_ids[-1],
             "first_person_mask": person,
@@ -661,12 +664,13 @@ def readme_text(log: TruthLog, camera: CameraSpec) -> str:
 scene timezone {log.timezone}. Regenerate with:
   {regenerate_command(log, camera)}
 
-All paths inside files are relative to this folder (the dataset root).
+Paths in an event YAML are relative to that YAML's folder (its batch_<d>/), as the reference
+implementation resolves them; every other path inside a file is relative to this folder.
 
 batch_<d>/            one batch per simulated day
-  event_<n>.yaml      one observed event: clip_path (the event's colour-frame folder; no video is
-                      encoded), image_path (the event's frame folder batch_<d>/event_<n>),
-                      image_odometry_file (batch_<d>/image_odometry.json), from_frame, to_frame,
+  event_<n>.yaml      one observed event: clip_path (the event's colour-frame folder event_<n>/color;
+                      no video is encoded), image_path (the event's frame folder event_<n>),
+                      image_odometry_file (image_odometry.json), from_frame, to_frame,
                       location (room name), event_description (caption), first_person_mask,
                       objects_of_interest {{name: {{object_class, first_frame, last_frame,
                       first_mask, last_mask, description (the object's role in the event)}}}}
