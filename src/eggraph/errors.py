@@ -42,3 +42,7 @@ class DatasetError(EggError):
 
 class ReasonerError(EggError):
     """A planner or answerer that cannot work (bad configuration, unreachable model)."""
+
+
+class SourceError(EggError):
+    """An importer's input (scene graph, caption memory, bag, action log) that cannot be read."""

@@ -551,8 +551,14 @@ class EventGroundingGraph:
         return self._parents.get(child, [])
 
     def objects_in_room_at(self, room_id: int, t: int) -> list[int]:
-        """Return the ids of objects that room ``room_id`` contains at ``t`` (ns), O(k)."""
-        return [e.child for e in self.children_edges(room_id) if e.valid_at(t)]
+        """Return the ids of objects that room ``room_id`` contains at ``t`` (ns), O(k).
+
+        Only objects: in a layered scene graph (Hydra) a room also contains places.
+        """
+        objects = self.objects
+        return [
+            e.child for e in self.children_edges(room_id) if e.child in objects and e.valid_at(t)
+        ]
 
     def room_of_object_at(self, object_id: int, t: int) -> int | None:
         """Return the room containing ``object_id`` at ``t`` (latest-starting valid edge)."""

@@ -1,0 +1,116 @@
+"""``egg import``: what robots already produce — Hydra scene graphs, caption memories, ROS bags,
+action-step logs — into graph files (or, for bags, EGG-layout datasets)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import typer
+
+IMPORT_HELP = "Import scene graphs, caption memories, ROS bags and action-step logs."
+
+
+def _spatial(path: Path | None) -> Any:
+    """Return the graph at ``path`` (a spatial layer to attach to), or None."""
+    if path is None:
+        return None
+    from eggraph.formats import load
+
+    return load(path)
+
+
+def _save(graph: Any, output: Path, format: str) -> None:
+    from eggraph.formats import save
+
+    save(graph, output, format=format)
+    typer.echo(f"wrote {output}")
+
+
+def _labels(text: str | None) -> Any:
+    """Return a label map: a built-in name, or a YAML/JSON file of ``label: class``."""
+    if text is None:
+        return None
+    from eggraph.importers.hydra import LABEL_MAPS
+
+    if text in LABEL_MAPS or not Path(text).exists():
+        return text
+    from eggraph.importers.common import read_text
+    from eggraph.importers.labels import parse_label_map
+
+    return parse_label_map(read_text(Path(text)), Path(text))
+
+
+def register(app: typer.Typer) -> None:
+    """Add the ``import`` group to the ``egg`` app."""
+    group = typer.Typer(help=IMPORT_HELP, no_args_is_help=True)
+    app.add_typer(group, name="import")
+
+    @group.command()
+    def hydra(
+        dsg: Path = typer.Argument(..., help="Spark-DSG JSON (legacy v1.0.0 or headered)."),
+        output: Path = typer.Option(..., "--output", "-o", help="Graph file to write."),
+        labels: str | None = typer.Option(
+            None,
+            "--labels",
+            help="Semantic label → class: a built-in map (uhumans2) or a YAML/JSON file.",
+        ),
+        reader: str = typer.Option(
+            "auto", "--reader", help="auto (spark-dsg when installed), spark-dsg or json."
+        ),
+        skip_layer: list[str] = typer.Option(
+            [], "--skip-layer", help="A layer not to import (place, building); repeatable."
+        ),
+        timezone: str = typer.Option("UTC", "--timezone", help="The graph's IANA timezone."),
+        format: str = typer.Option("native", "--format", help="native or reference."),
+    ) -> None:
+        """A Hydra / Spark-DSG scene graph → the spatial layer (rooms, objects, places, buildings)."""
+        from eggraph.cli.common import fail_on_egg_error
+        from eggraph.importers.hydra import import_hydra
+
+        with fail_on_egg_error():
+            graph, report = import_hydra(
+                dsg,
+                labels=_labels(labels),
+                reader=reader,
+                timezone=timezone,
+                skip_layers=frozenset(skip_layer),
+            )
+            typer.echo(report.summary())
+            _save(graph, output, format)
+
+    @group.command()
+    def captions(
+        memory: Path = typer.Argument(
+            ..., help="Caption memory {id: {summary, time, position, theta}}."
+        ),
+        output: Path = typer.Option(..., "--output", "-o", help="Graph file to write."),
+        timezone: str | None = typer.Option(
+            None, "--timezone", help="Scene IANA timezone (the stamps are UTC ns)."
+        ),
+        spatial: Path | None = typer.Option(
+            None, "--spatial", help="A graph whose rooms and objects the events attach to."
+        ),
+        duration: float = typer.Option(
+            20.0, "--duration", min=0.0, help="Seconds each captioned clip lasts."
+        ),
+        cluster_radius: float = typer.Option(
+            2.0, "--cluster-radius", min=0.01, help="Metres: positions this close share a room."
+        ),
+        format: str = typer.Option("native", "--format", help="native or reference."),
+    ) -> None:
+        """A caption memory → one event per caption, grounded in rooms and objects."""
+        from eggraph.cli.common import fail_on_egg_error
+        from eggraph.clock import NS_PER_S
+        from eggraph.importers.captions import import_captions
+
+        with fail_on_egg_error():
+            graph, report = import_captions(
+                memory,
+                graph=_spatial(spatial),
+                timezone=timezone,
+                duration_ns=round(duration * NS_PER_S),
+                cluster_radius=cluster_radius,
+            )
+            typer.echo(report.summary())
+            _save(graph, output, format)

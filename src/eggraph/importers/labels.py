@@ -1,0 +1,31 @@
+"""Label maps: a scene graph's integer semantic labels → object classes, read from a file."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import yaml
+
+from eggraph.errors import SourceError
+
+
+def parse_label_map(text: str, path: Path) -> dict[int, str]:
+    """Return ``{label: class}`` from YAML or JSON text (``5: chair``); bad entries → ``SourceError``."""
+    try:
+        data = yaml.safe_load(text)
+    except yaml.YAMLError as err:
+        raise SourceError(f"not valid YAML: {err}".replace("\n", " "), file=path) from None
+    except RecursionError:
+        raise SourceError("nested too deeply", file=path) from None
+    if not isinstance(data, dict):
+        raise SourceError("expected a mapping of label: class", file=path)
+    found: dict[int, str] = {}
+    for key, value in data.items():
+        try:
+            label = int(str(key))
+        except ValueError:
+            raise SourceError(f"label {key!r} is not an integer", file=path) from None
+        if not isinstance(value, str) or not value.strip():
+            raise SourceError(f"expected a class name, got {value!r}", file=path, field=str(key))
+        found[label] = value.strip()
+    return found
