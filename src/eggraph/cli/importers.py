@@ -114,3 +114,24 @@ def register(app: typer.Typer) -> None:
             )
             typer.echo(report.summary())
             _save(graph, output, format)
+
+    @group.command()
+    def actions(
+        log: Path = typer.Argument(..., help="Action-step log: one JSON object per line."),
+        output: Path = typer.Option(..., "--output", "-o", help="Graph file to write."),
+        timezone: str | None = typer.Option(
+            None, "--timezone", help="Scene IANA timezone (also of wall-clock times in the log)."
+        ),
+        spatial: Path | None = typer.Option(
+            None, "--spatial", help="A graph whose rooms and objects the steps attach to."
+        ),
+        format: str = typer.Option("native", "--format", help="native or reference."),
+    ) -> None:
+        """An action-step log (verb–object–preposition triplets) → one event per step, with roles."""
+        from eggraph.cli.common import fail_on_egg_error
+        from eggraph.importers.actions import import_actions
+
+        with fail_on_egg_error():
+            graph, report = import_actions(log, graph=_spatial(spatial), timezone=timezone)
+            typer.echo(report.summary())
+            _save(graph, output, format)
