@@ -135,3 +135,65 @@ def register(app: typer.Typer) -> None:
             graph, report = import_actions(log, graph=_spatial(spatial), timezone=timezone)
             typer.echo(report.summary())
             _save(graph, output, format)
+
+    @group.command()
+    def bag(
+        bag_path: Path = typer.Argument(
+            ..., metavar="BAG", help="ROS 1 .bag file or ROS 2 bag folder."
+        ),
+        output: Path = typer.Option(..., "--output", "-o", help="Dataset folder to write."),
+        color: str = typer.Option(
+            ..., "--color", help="Colour image topic (Image or CompressedImage)."
+        ),
+        depth: str = typer.Option(..., "--depth", help="Depth image topic (16UC1 mm or 32FC1 m)."),
+        camera_info: str = typer.Option(..., "--camera-info", help="CameraInfo topic."),
+        odom: str | None = typer.Option(
+            None, "--odom", help="Odometry topic: the camera optical frame's pose in the map."
+        ),
+        tf: str | None = typer.Option(
+            None, "--tf", help="MAP:CAMERA_FRAME, looked up in /tf and /tf_static."
+        ),
+        events: Path | None = typer.Option(
+            None, "--events", help="Events YAML: start, end, location, objects_of_interest."
+        ),
+        captioner: str | None = typer.Option(
+            None, "--captioner", help="vlm: cut windows for egg build --captioner vlm."
+        ),
+        window: float = typer.Option(10.0, "--window", min=0.1, help="Seconds per window (vlm)."),
+        timezone: str = typer.Option("UTC", "--timezone", help="Scene IANA timezone."),
+        max_frames: int = typer.Option(8, "--max-frames", min=2, help="Frames kept per event."),
+        progress: bool = typer.Option(
+            True, "--progress/--no-progress", help="Show a progress bar."
+        ),
+    ) -> None:
+        """A ROS bag (ROS 1 or 2) → an EGG-layout dataset; then egg build DATASET."""
+        from eggraph.cli.common import fail_on_egg_error
+        from eggraph.clock import NS_PER_S
+        from eggraph.errors import EggError
+        from eggraph.importers.bag import import_bag
+
+        with fail_on_egg_error():
+            frames = None
+            if tf is not None:
+                if tf.count(":") != 1 or not all(tf.split(":")):
+                    raise EggError(f"expected MAP:CAMERA_FRAME, got {tf!r}", field="--tf")
+                map_frame, camera_frame = tf.split(":")
+                frames = (map_frame, camera_frame)
+            report = import_bag(
+                bag_path,
+                output,
+                color=color,
+                depth=depth,
+                camera_info=camera_info,
+                odom=odom,
+                tf=frames,
+                events=events,
+                captioner=captioner,
+                window_ns=round(window * NS_PER_S),
+                timezone=timezone,
+                max_frames=max_frames,
+                progress=progress,
+            )
+        typer.echo(report.summary())
+        build = "egg build " + str(output) + " -o graph.json"
+        typer.echo(f"next: {build}" + (" --captioner vlm" if captioner else ""))
