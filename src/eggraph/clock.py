@@ -14,6 +14,10 @@ from zoneinfo import ZoneInfo, ZoneInfoNotFoundError
 from eggraph.errors import EggError
 
 NS_PER_S = 1_000_000_000
+MIN_NS = -(2**63)
+MAX_NS = 2**63 - 1
+"""Times fit a signed 64-bit count of ns (years 1677-2262), as in ROS and numpy's datetime64;
+readers refuse others at load, since printing them fails (``timedelta`` overflows)."""
 WALL_FORMAT = "%Y-%m-%d %H:%M:%S"
 _EPOCH = datetime(1970, 1, 1, tzinfo=timezone.utc)
 

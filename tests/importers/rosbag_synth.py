@@ -31,7 +31,7 @@ def images(k: int) -> tuple[np.ndarray, np.ndarray]:
     colour = np.full((HEIGHT, WIDTH, 3), 200, np.uint8)  # RGB grey wall
     depth = np.full((HEIGHT, WIDTH), int((5.0 - camera_x(k)) * 1000), np.uint16)
     colour[19:29, 27:37] = (200, 30, 30)  # RGB red
-    depth[19:29, 27:37] = int(round((OBJECT[0] - camera_x(k)) * 1000))
+    depth[19:29, 27:37] = round((OBJECT[0] - camera_x(k)) * 1000)
     return colour, depth
 
 

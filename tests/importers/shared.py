@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-import copy
+import json
 from pathlib import Path
 from typing import Any
 
@@ -28,7 +28,7 @@ def current_format(legacy: dict[str, Any]) -> dict[str, Any]:
     node (agents' partition is 97), boxes as ``dimensions`` around ``world_P_center``, colours
     as ``{r, g, b, a}``.
     """
-    doc = copy.deepcopy(legacy)
+    doc = json.loads(json.dumps(legacy))  # no shared sub-objects: each node is edited alone
     out: dict[str, Any] = {
         "SPARK_DSG_header": {
             "project_name": "main",

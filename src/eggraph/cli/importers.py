@@ -35,10 +35,9 @@ def _labels(text: str | None) -> Any:
 
     if text in LABEL_MAPS or not Path(text).exists():
         return text
-    from eggraph.importers.common import read_text
-    from eggraph.importers.labels import parse_label_map
+    from eggraph.importers.labels import read_label_map
 
-    return parse_label_map(read_text(Path(text)), Path(text))
+    return read_label_map(Path(text))
 
 
 def register(app: typer.Typer) -> None:

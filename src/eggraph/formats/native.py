@@ -212,11 +212,11 @@ class _Table:
             return values
         try:
             return list(map(convert, values))
-        except (TypeError, ValueError):
+        except (TypeError, ValueError, OverflowError):
             for i, value in enumerate(values):
                 try:
                     convert(value)
-                except (TypeError, ValueError) as err:
+                except (TypeError, ValueError, OverflowError) as err:
                     raise FormatError(
                         f"bad value: {err}", field=f"{self.name}[{i // width}].{key}"
                     ) from None
@@ -267,7 +267,7 @@ class _Table:
                 raise FormatError(f"expected {width} numbers", field=f"{self.name}[{row}].{key}")
             try:
                 found[row] = [float(c) for c in value]
-            except (TypeError, ValueError) as err:
+            except (TypeError, ValueError, OverflowError) as err:
                 raise FormatError(f"bad value: {err}", field=f"{self.name}[{row}].{key}") from None
         return found
 

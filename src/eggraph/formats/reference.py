@@ -191,7 +191,7 @@ def reference_to_graph(
             else (err.field or where)
         )
         raise FormatError(err.message, file=file, field=field) from None
-    except (TypeError, ValueError, AttributeError) as err:
+    except (TypeError, ValueError, AttributeError, IndexError, OverflowError) as err:
         raise FormatError(f"bad value: {err}", file=file, field=where) from None
     for event in list(graph.events.values()):
         if event.room is not None:

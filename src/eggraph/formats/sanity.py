@@ -13,11 +13,9 @@ import math
 from collections.abc import Iterable
 from pathlib import Path
 
+from eggraph.clock import MAX_NS, MIN_NS
 from eggraph.errors import FormatError
 from eggraph.graph import EventGroundingGraph
-
-MIN_NS = -(2**63)
-MAX_NS = 2**63 - 1
 
 
 def check_loaded(graph: EventGroundingGraph, file: str | Path | None = None) -> None:

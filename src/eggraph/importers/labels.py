@@ -9,6 +9,13 @@ import yaml
 from eggraph.errors import SourceError
 
 
+def read_label_map(path: Path) -> dict[int, str]:
+    """Return the label map in the YAML or JSON file ``path``."""
+    from eggraph.importers.common import read_text
+
+    return parse_label_map(read_text(path), path)
+
+
 def parse_label_map(text: str, path: Path) -> dict[int, str]:
     """Return ``{label: class}`` from YAML or JSON text (``5: chair``); bad entries → ``SourceError``."""
     try:

@@ -265,7 +265,7 @@ class _Placement:
         try:
             lo, hi = (tuple(float(v) for v in data[k]) for k in ("lo", "hi"))
             since = int(data["since"])
-        except (KeyError, TypeError, ValueError):
+        except (KeyError, TypeError, ValueError, OverflowError):
             return None
         if len(lo) != 3 or len(hi) != 3:
             return None

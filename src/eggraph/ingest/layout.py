@@ -27,11 +27,12 @@ import json
 import re
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Annotated, Any
 
 import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
 
+from eggraph.clock import MAX_NS, MIN_NS
 from eggraph.errors import DatasetError
 from eggraph.graph import ObservationPose, Pose
 
@@ -43,6 +44,15 @@ _FLOW_NUMBERS = re.compile(r"\[[\[\]\d\s,.-]*\]")
 writes it (no exponents, signs or underscores, which YAML 1.1 and JSON read differently)."""
 
 _PLACEHOLDER = "__egg_flow_"
+
+Ns = Annotated[int, Field(ge=MIN_NS, le=MAX_NS)]
+"""A time in ns that fits 64 bits: a larger one loads but fails when printed."""
+
+Coord = Annotated[float, Field(allow_inf_nan=False, ge=-1e7, le=1e7)]
+"""A pose coordinate: finite and within 10,000 km (metres), so means and medians stay finite."""
+
+Odom = tuple[tuple[Coord, Coord, Coord], tuple[Coord, Coord, Coord, Coord]]
+"""An odometry pose ``[[x, y, z], [qx, qy, qz, qw]]``."""
 
 CAMERA_FILE = "camera.yaml"
 SCENE_FILE = "scene.yaml"
@@ -87,9 +97,9 @@ class EventFile(BaseModel):
 class _Odom(BaseModel):
     model_config = ConfigDict(extra="ignore")
 
-    timestamp: int
-    base_odom: tuple[tuple[float, float, float], tuple[float, float, float, float]] | None = None
-    camera_odom: tuple[tuple[float, float, float], tuple[float, float, float, float]]
+    timestamp: Ns
+    base_odom: Odom | None = None
+    camera_odom: Odom
 
 
 @dataclass(frozen=True, slots=True)

@@ -19,18 +19,17 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
 from eggraph.errors import DatasetError
 from eggraph.graph import ObservationPose, Pose
-from eggraph.ingest.layout import first_problem
+from eggraph.ingest.layout import Coord, Ns, first_problem
+from eggraph.ingest.layout import Odom as _Odom
 from eggraph.ingest.observe import EventObservation, Sighting
 
 RECORDS_FILE = "observations.jsonl"
-
-_Odom = tuple[tuple[float, float, float], tuple[float, float, float, float]]
 
 
 class _Pose(BaseModel):
     model_config = ConfigDict(extra="ignore")
 
-    timestamp: int
+    timestamp: Ns
     base_odom: _Odom | None = None
     camera_odom: _Odom
 
@@ -40,10 +39,10 @@ class _Object(BaseModel):
 
     object_class: str
     description: str = ""
-    first_position: tuple[float, float, float] | None
-    last_position: tuple[float, float, float] | None
-    first_timestamp: int
-    last_timestamp: int
+    first_position: tuple[Coord, Coord, Coord] | None
+    last_position: tuple[Coord, Coord, Coord] | None
+    first_timestamp: Ns
+    last_timestamp: Ns
 
 
 class _Record(BaseModel):
@@ -51,8 +50,8 @@ class _Record(BaseModel):
 
     batch: str
     event: str
-    start: int
-    end: int
+    start: Ns
+    end: Ns
     location: str = Field(min_length=1)
     event_description: str | None = None
     poses: list[_Pose]

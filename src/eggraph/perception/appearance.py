@@ -91,7 +91,7 @@ class Appearance:
             histogram = np.asarray(data["histogram"], dtype=np.float64)
             lab = tuple(float(v) for v in data["lab"])
             pixels = int(data["pixels"])
-        except (KeyError, TypeError, ValueError):
+        except (KeyError, TypeError, ValueError, OverflowError):
             return None
         if histogram.shape != (BINS,) or len(lab) != 3 or pixels <= 0 or histogram.sum() <= 0:
             return None

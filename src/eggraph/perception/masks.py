@@ -42,7 +42,7 @@ def polygons_of(raw: Any, *, field: str = "mask") -> list[npt.NDArray[np.int32]]
     for group in groups:
         try:
             points = np.asarray(group, dtype=np.float64)
-        except (TypeError, ValueError) as err:
+        except (TypeError, ValueError, OverflowError) as err:
             raise DatasetError("mask vertices must be [x, y] number pairs", field=field) from err
         if points.ndim != 2 or points.shape[1] != 2:
             raise DatasetError(
@@ -52,6 +52,10 @@ def polygons_of(raw: Any, *, field: str = "mask") -> list[npt.NDArray[np.int32]]
             raise DatasetError("mask polygon has no vertices", field=field)
         if not np.isfinite(points).all():
             raise DatasetError("mask has a NaN or infinite vertex", field=field)
+        if (np.abs(points) >= 2**31 - 1).any():
+            raise DatasetError(
+                "mask has a vertex beyond any image (|x| or |y| ≥ 2^31)", field=field
+            )
         polygons.append(np.rint(points).astype(np.int32))
     return polygons
 
