@@ -323,3 +323,33 @@ def test_label_maps(tmp_path: Path) -> None:
         tmp_path / "labels.yaml",
         read_label_map,
     )
+
+
+def test_ros_bags(tmp_path: Path) -> None:
+    pytest.importorskip("rosbags", reason="rosbags (extra 'bags') not installed")
+    import random
+
+    from eggraph.importers.bag import import_bag
+    from tests.importers.rosbag_synth import write_bag, write_events
+
+    from .mutate import mutate_bytes
+
+    seed = write_bag(tmp_path / "seed.bag", ros1=True, use_tf=False).read_bytes()
+    events = write_events(tmp_path / "events.yaml")
+    rng = random.Random(17)
+    files = [mutate_bytes(seed, rng) for _ in range(40)]
+
+    def read(path: Path) -> None:
+        import_bag(
+            path,
+            tmp_path / "dataset",
+            color="/camera/color/image_raw",
+            depth="/camera/depth/image_rect_raw",
+            camera_info="/camera/color/camera_info",
+            odom="/odom",
+            events=events,
+            progress=False,
+        )
+        build_and_use(tmp_path / "dataset")
+
+    run_all("bag", files, tmp_path / "rec.bag", read)
