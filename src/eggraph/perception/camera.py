@@ -111,8 +111,6 @@ def load_camera(path: str | Path) -> CameraIntrinsics:
     path = Path(path)
     try:
         data = yaml.safe_load(path.read_text(encoding="utf-8"))
-    except FileNotFoundError:
-        raise DatasetError("no such camera file", file=path) from None
     except OSError as err:
         raise DatasetError(f"cannot read camera file: {err.strerror or err}", file=path) from err
     except UnicodeDecodeError as err:
