@@ -23,7 +23,9 @@ def test_a_time_too_large_fails_when_the_graph_loads_not_when_it_is_asked(tmp_pa
         result = runner.invoke(app, args)
         assert result.exit_code == 2
         (line,) = result.stderr.strip().splitlines()
-        assert line.startswith(f"egg: {path}: events[id=") and "outside the 64-bit range" in line
+        assert (
+            line.startswith(f"egg: {path}: events[0].end: ") and "outside the 64-bit range" in line
+        )
 
 
 def test_a_camera_file_that_is_not_utf8_ends_the_build_with_one_line(tmp_path: Path) -> None:

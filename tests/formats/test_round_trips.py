@@ -11,6 +11,7 @@ from hypothesis import given, settings
 import eggraph
 from eggraph.errors import FormatError
 from eggraph.formats.native import graph_to_native
+from eggraph.formats.reference import graph_to_reference
 from eggraph.graph import EventGroundingGraph, ObservationPose, Pose
 from tests.graph.random_graphs import graphs, make_graph
 
@@ -134,18 +135,18 @@ def test_reference_times_do_not_depend_on_the_machine_timezone(
         (
             '{"format": "eggraph", "version": 1, "events": {"id": [0], "start": [0], '
             '"end": [1000000000000000000000000000000]}}',
-            "events[id=0]: time 1000000000000000000000000000000 ns is outside the 64-bit range",
+            "events[0].end: 1000000000000000000000000000000 is outside the 64-bit range",
         ),
         (
             '{"format": "eggraph", "version": 1, "objects": {"id": [1], "name": ["b"], '
             '"object_class": ["mug"], "positions": [1], "position_t": [-1e30], '
             '"position_xyz": [0, 0, 0]}}',
-            "objects['b'].positions: time -1000000000000000019884624838656 ns is outside",
+            "objects[0].position_t: -1000000000000000019884624838656 is outside",
         ),
         (
             '{"format": "eggraph", "version": 1, "events": {"id": [0], "start": [0], "end": [0], '
             '"position": [1, Infinity, 2]}}',
-            "events[id=0].position: non-finite coordinate inf",
+            "events[0].position: non-finite coordinate inf",
         ),
         ('{"hello": 1}', "not a graph file"),
     ],
@@ -219,3 +220,14 @@ def test_native_round_trip_keeps_sparse_and_optional_fields(tmp_path: Path) -> N
     assert not again.events[graph.events_in_order()[1]].has_attributes
     assert dict(again.event_edges.items()) == dict(graph.event_edges.items())
     assert again.event_edges[99].role == "late edge"
+
+
+def test_a_reference_file_with_a_non_finite_position_fails_at_load(tmp_path: Path) -> None:
+    doc = graph_to_reference(make_graph(2, rooms=1, objects=2, events=2))
+    node = next(iter(doc["nodes"]["object_nodes"].values()))["attributes"]
+    stamp = next(iter(node["timestamped_position"]))
+    node["timestamped_position"][stamp] = [float("nan"), 0.0, 0.0]
+    path = tmp_path / "ref.json"
+    path.write_text(json.dumps(doc))
+    with pytest.raises(FormatError, match=r"objects\['.*'\]\.positions: non-finite coordinate nan"):
+        eggraph.load(path)

@@ -44,17 +44,16 @@ def load(path: str | Path, *, timezone: str = "UTC") -> EventGroundingGraph:
     doc = read_json(path)
     kind = detect_format(doc)
     if kind == "native":
-        graph = native_to_graph(doc, file=path)
-    elif kind == "reference":
+        return native_to_graph(doc, file=path)  # checks times and coordinates column by column
+    if kind == "reference":
         graph = reference_to_graph(doc, timezone=timezone, file=path)
-    else:
-        raise FormatError(
-            "not a graph file: expected a native header {'format': 'eggraph'} or the "
-            "reference's 'nodes.object_nodes'/'nodes.event_nodes'",
-            file=path,
-        )
-    check_loaded(graph, path)
-    return graph
+        check_loaded(graph, path)
+        return graph
+    raise FormatError(
+        "not a graph file: expected a native header {'format': 'eggraph'} or the "
+        "reference's 'nodes.object_nodes'/'nodes.event_nodes'",
+        file=path,
+    )
 
 
 def save(graph: EventGroundingGraph, path: str | Path, format: str = "native") -> None:

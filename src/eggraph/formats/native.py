@@ -41,11 +41,13 @@ from __future__ import annotations
 
 import gc
 import json
+import math
 from collections.abc import Callable, Iterable, Iterator
 from operator import attrgetter
 from pathlib import Path
 from typing import Any
 
+from eggraph.clock import MAX_NS, MIN_NS
 from eggraph.errors import EggError, FormatError, GraphError
 from eggraph.graph import (
     EventEdge,
@@ -211,7 +213,7 @@ class _Table:
         if convert is None:
             return values
         try:
-            return list(map(convert, values))
+            converted = list(map(convert, values))
         except (TypeError, ValueError, OverflowError):
             for i, value in enumerate(values):
                 try:
@@ -221,6 +223,8 @@ class _Table:
                         f"bad value: {err}", field=f"{self.name}[{i // width}].{key}"
                     ) from None
             raise
+        _check_range(converted, self.name, key, width)
+        return converted
 
     def node_ids(self, key: str, default: Any = _REQUIRED) -> list[Any]:
         """Return column ``key`` of node ids, shared; null is allowed where the default is None."""
@@ -269,6 +273,8 @@ class _Table:
                 found[row] = [float(c) for c in value]
             except (TypeError, ValueError, OverflowError) as err:
                 raise FormatError(f"bad value: {err}", field=f"{self.name}[{row}].{key}") from None
+            if not all(map(math.isfinite, found[row])):
+                raise FormatError("non-finite coordinate", field=f"{self.name}[{row}].{key}")
         return found
 
     def counts(self, key: str) -> list[int]:
@@ -278,6 +284,37 @@ class _Table:
             if count < 0:
                 raise FormatError(f"negative count {count}", field=f"{self.name}[{i}].{key}")
         return counts
+
+
+def _check_range(values: list[Any], table: str, key: str, width: int) -> None:
+    """Raise ``FormatError`` at the first integer outside 64 bits or non-finite float.
+
+    Times beyond 64-bit ns load but fail when printed (``timedelta`` overflows), and a NaN or
+    infinite coordinate poisons every mean and distance: both must fail at load. Checked per
+    column with C-level ``min``/``max``/``sum`` (the common all-good case), per value only to
+    name the bad row.
+    """
+    present = [v for v in values if v is not None] if None in values else values
+    if not present:
+        return
+    if isinstance(present[0], float):
+        if math.isfinite(sum(present)):
+            return
+        bad = next(
+            (i for i, v in enumerate(values) if v is not None and not math.isfinite(v)), None
+        )
+        if bad is None:
+            return  # the sum overflowed, every value is finite
+        raise FormatError(
+            f"non-finite coordinate {values[bad]}", field=f"{table}[{bad // width}].{key}"
+        )
+    if min(present) >= MIN_NS and max(present) <= MAX_NS:
+        return
+    bad = next(i for i, v in enumerate(values) if v is not None and not MIN_NS <= v <= MAX_NS)
+    raise FormatError(
+        f"{values[bad]} is outside the 64-bit range (times: years 1677-2262)",
+        field=f"{table}[{bad // width}].{key}",
+    )
 
 
 def _vectors(values: list[float]) -> list[Vec3]:

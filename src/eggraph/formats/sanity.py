@@ -1,4 +1,7 @@
-"""Checks every loaded graph passes, so a bad value fails at load and never in a later command.
+"""Checks a loaded graph passes, so a bad value fails at load and never in a later command.
+
+The native reader checks its columns as it converts them (``native._check_range``); this
+walks the records of a graph read otherwise (the reference format) or built by a caller.
 
 A file can hold values no record check rejects yet nothing downstream can use: a time of 10^30
 ns (JSON integers are unbounded) loads, and ``egg ask`` then fails in ``timedelta`` with an
@@ -11,6 +14,8 @@ from __future__ import annotations
 
 import math
 from collections.abc import Iterable
+from itertools import chain
+from operator import attrgetter
 from pathlib import Path
 
 from eggraph.clock import MAX_NS, MIN_NS
@@ -21,8 +26,12 @@ from eggraph.graph import EventGroundingGraph
 def check_loaded(graph: EventGroundingGraph, file: str | Path | None = None) -> None:
     """Raise ``FormatError`` naming the record of the first out-of-range time or non-finite number.
 
-    One pass over the records: a few hundred ms at 10^6 events, next to seconds of parsing.
+    A fast pass first: the extreme times and the sum of all coordinates (finite exactly when
+    every coordinate is, short of sums past 10^308), through ``map`` and ``attrgetter`` rather
+    than a Python loop; only a graph that fails it is walked record by record for the message.
     """
+    if not _looks_bad(graph):
+        return
     for event in graph.events.values():
         _times(file, f"events[id={event.id}]", (event.start, event.end))
         _times(file, f"events[id={event.id}].poses", (p.t for p in event.poses))
@@ -43,6 +52,45 @@ def check_loaded(graph: EventGroundingGraph, file: str | Path | None = None) -> 
     for edge in graph.spatial_edges.values():
         ends = (edge.start,) if edge.end is None else (edge.start, edge.end)
         _times(file, f"spatial_edges[id={edge.id}]", ends)
+
+
+_T = attrgetter("t")
+_POSITION = attrgetter("position")
+
+
+def _looks_bad(graph: EventGroundingGraph) -> bool:
+    """Return whether some time is outside 64 bits or some coordinate is not finite (fast)."""
+    events = graph.events.values()
+    objects = graph.objects.values()
+    edges = graph.spatial_edges.values()
+    poses = list(chain.from_iterable(map(attrgetter("poses"), events)))
+    samples = list(chain.from_iterable(map(attrgetter("positions"), objects)))
+    states = chain.from_iterable(map(attrgetter("states"), objects))
+    ends = [e for e in map(attrgetter("end"), edges) if e is not None]
+    times = list(
+        chain(
+            map(attrgetter("start"), events),
+            map(attrgetter("end"), events),
+            map(_T, poses),
+            map(_T, samples),
+            map(_T, states),
+            map(attrgetter("start"), edges),
+            ends,
+        )
+    )
+    if times and (min(times) < MIN_NS or max(times) > MAX_NS):
+        return True
+    positions = [p for p in map(_POSITION, events) if p is not None]
+    coordinates = chain(
+        chain.from_iterable(positions),
+        chain.from_iterable(map(_POSITION, map(attrgetter("camera"), poses))),
+        chain.from_iterable(map(_POSITION, samples)),
+        chain.from_iterable(map(_POSITION, graph.rooms.values())),
+        chain.from_iterable(
+            (*r.bounds[0], *r.bounds[1]) for r in graph.rooms.values() if r.bounds is not None
+        ),
+    )
+    return not math.isfinite(sum(coordinates))
 
 
 def _times(file: str | Path | None, where: str, times: Iterable[int]) -> None:
