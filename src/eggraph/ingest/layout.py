@@ -14,8 +14,8 @@ optical frame). An event YAML names its frames and objects::
 
 Colour frames are ``<image_path>/color/color_frame_NNNN.png`` and depth frames
 ``<image_path>/depth/depth_frame_NNNN.npy`` (float32 metres, 0 = no return). Relative paths in an
-event YAML are looked up beside the YAML, then in its batch's parent (the dataset root), so a
-dataset can be moved as a whole.
+event YAML are looked up beside the YAML (the reference's convention), then in its batch's parent
+(the dataset root: older simulator output), so a dataset can be moved as a whole.
 
 ``truth.json`` is never read here: it is the simulator's answer key, for measuring only.
 """
@@ -27,11 +27,12 @@ import json
 import re
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Annotated, Any
 
 import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
 
+from eggraph.clock import MAX_NS, MIN_NS
 from eggraph.errors import DatasetError
 from eggraph.graph import ObservationPose, Pose
 
@@ -43,6 +44,15 @@ _FLOW_NUMBERS = re.compile(r"\[[\[\]\d\s,.-]*\]")
 writes it (no exponents, signs or underscores, which YAML 1.1 and JSON read differently)."""
 
 _PLACEHOLDER = "__egg_flow_"
+
+Ns = Annotated[int, Field(ge=MIN_NS, le=MAX_NS)]
+"""A time in ns that fits 64 bits: a larger one loads but fails when printed."""
+
+Coord = Annotated[float, Field(allow_inf_nan=False, ge=-1e7, le=1e7)]
+"""A pose coordinate: finite and within 10,000 km (metres), so means and medians stay finite."""
+
+Odom = tuple[tuple[Coord, Coord, Coord], tuple[Coord, Coord, Coord, Coord]]
+"""An odometry pose ``[[x, y, z], [qx, qy, qz, qw]]``."""
 
 CAMERA_FILE = "camera.yaml"
 SCENE_FILE = "scene.yaml"
@@ -87,9 +97,9 @@ class EventFile(BaseModel):
 class _Odom(BaseModel):
     model_config = ConfigDict(extra="ignore")
 
-    timestamp: int
-    base_odom: tuple[tuple[float, float, float], tuple[float, float, float, float]] | None = None
-    camera_odom: tuple[tuple[float, float, float], tuple[float, float, float, float]]
+    timestamp: Ns
+    base_odom: Odom | None = None
+    camera_odom: Odom
 
 
 @dataclass(frozen=True, slots=True)
@@ -270,15 +280,20 @@ def depth_frame(image_dir: Path, frame: int) -> Path:
 def resolve(reference: str, event_path: Path) -> Path:
     """Return the file ``reference`` names, seen from the event YAML at ``event_path``.
 
-    Absolute paths are taken as they are; relative ones are tried in the dataset root (the batch
-    folder's parent, as the simulator writes them), then beside the YAML; the first that exists
-    wins, else the root-relative one (for the error message).
+    Absolute paths are taken as they are; relative ones are tried beside the YAML first (the
+    reference implementation joins them to the YAML's folder, and so does ``egg sim``), then in
+    the dataset root (the batch folder's parent: datasets the simulator wrote before it followed
+    the reference); the first that exists wins. When neither does, the error names the one the
+    path's own convention points to: root-relative when it starts with the batch folder's name.
     """
     path = Path(reference)
     if path.is_absolute():
         return path
-    candidates = [event_path.parent.parent / path, event_path.parent / path]
-    return next((c for c in candidates if c.exists()), candidates[0])
+    beside, in_root = event_path.parent / path, event_path.parent.parent / path
+    for candidate in (beside, in_root):
+        if candidate.exists():
+            return candidate
+    return in_root if path.parts[:1] == (event_path.parent.name,) else beside
 
 
 @dataclass(frozen=True)
