@@ -142,7 +142,8 @@ def main() -> None:
                     f"p95 {score.percentile(95) * 100:.1f} cm over {len(score.errors)} samples "
                     f"(portable objects: median {np.median(portable) * 100:.1f} cm, "
                     f"p95 {np.percentile(portable, 95) * 100:.1f} cm); re-id pairwise "
-                    f"P {score.precision:.3f} R {score.recall:.3f} F1 {score.f1:.3f}"
+                    f"P {score.precision:.3f} R {score.recall:.3f} F1 {score.f1:.3f}; support "
+                    f"P {score.support_precision:.3f} R {score.support_recall:.3f}"
                 )
 
 

@@ -108,3 +108,8 @@ def register(app: typer.Typer) -> None:
                 f"re-id pairwise precision {score.precision:.3f}, recall {score.recall:.3f}, "
                 f"F1 {score.f1:.3f}"
             )
+            typer.echo(
+                f"support edges at event ends: precision {score.support_precision:.3f} "
+                f"({score.support_stated} stated), recall {score.support_recall:.3f} "
+                f"({score.support_true} true, {score.support_unseen} on furniture never seen)"
+            )

@@ -17,8 +17,9 @@ same things once:
 - edge ids are left out: they number rows of the reference's edge table, they are not facts.
 
 Beyond the reference it carries the room nodes, every object's class, its operational states,
-and the room memberships (spatial edges of G_Q) that the events shown do not already imply under
-the rule "an object stays in the room of its last event" (§V-A) — facts G_Q holds that the
+the room memberships (spatial edges of G_Q) that the events shown do not already imply under
+the rule "an object stays in the room of its last event" (§V-A), and what each object rests on
+or in (support edges: where = place + room) — facts G_Q holds that the
 reference shape has no place for. ``tests/llm/test_compact.py`` reads the text back and checks it
 against the reference JSON, fact by fact.
 
@@ -35,7 +36,7 @@ import re
 from collections.abc import Iterable, Sequence
 
 from eggraph.clock import NS_PER_S, to_datetime
-from eggraph.graph import ObjectNode, View
+from eggraph.graph import EventGroundingGraph, ObjectNode, View
 from eggraph.graph.model import ObservationPose, Pose, SpatialEdge
 
 _BARE = re.compile(r"[A-Za-z0-9_.\-]+")
@@ -133,14 +134,27 @@ def _object_lines(
     obj: ObjectNode, view: View, days: _Days, edges: Sequence[SpatialEdge], *, histories: bool
 ) -> list[str]:
     lines = [f"{obj.id} {token(obj.name)} [{token(obj.object_class)}] {quote(obj.caption)}"]
-    membership = _membership(edges, obj.id, view, days) if edges else None
+    graph = view.graph
+    rooms = [e for e in edges if e.parent in graph.rooms]
+    membership = _membership(rooms, obj.id, view, days) if rooms else None
     if membership is not None:
         lines.append(f"  in: {membership}")
+    places = sorted((e for e in edges if e.parent in graph.objects), key=lambda e: (e.start, e.id))
+    if places:
+        lines.append("  rests: " + days.grouped(_rest(e, graph, days) for e in places))
     if histories and obj.positions:
         lines.append("  pos: " + days.grouped(_unchanged_marked(obj)))
     if obj.states:
         lines.append("  state: " + days.grouped((s.t, quote(s.state)) for s in obj.states))
     return lines
+
+
+def _rest(edge: SpatialEdge, graph: EventGroundingGraph, days: _Days) -> tuple[int, str]:
+    """Return (start, "on 12 white_desk_0 until ...") for a support or containment edge."""
+    text = f"{edge.relation} {edge.parent} {token(graph.objects[edge.parent].name)}"
+    if edge.end is not None:
+        text += f" until {days.full(edge.end)}"
+    return edge.start, text
 
 
 def _unchanged_marked(obj: ObjectNode) -> list[tuple[int, str]]:
@@ -205,6 +219,7 @@ def view_to_compact(view: View, *, histories: bool = True) -> str:
 
 _OBJECT_LEGENDS = (
     ("  in: ", "; in: day: time room (from then on)"),
+    ("  rests: ", "; rests: day: time on|in id holder (from then on)"),
     ("  pos: ", "; pos: day: time x y z (= unchanged)"),
     ("  state: ", "; state: day: time state"),
 )

@@ -12,7 +12,14 @@ Shape (keys as the reference writes them; ids are JSON object keys)::
                                          "camera_odom": [[x,y,z],[qx,qy,qz,qw]]}},
                                    "location": "<room name>"}}},
      "edges": {"event_object_edges": {"<id>": {"edge_id", "from_event", "to_object",
-                                                "object_role"}}}}
+                                                "object_role"}},
+               "support_edges": {"<id>": {"edge_id", "parent", "child", "relation",
+                                           "start", "end"}}}}
+
+``support_edges`` is ours, not the reference's: what each object rests on or in (an object
+parent, relation "on" or "in", ``end`` null while it holds). It is written only when the graph
+has such edges, so a graph without them writes exactly the reference's shape, and a reader that
+knows only that shape skips the key.
 
 Its times are wall-clock strings at one-second resolution in the scene's local time (we print
 and parse them with the graph's IANA timezone, never the machine's). It has no room nodes and
@@ -88,10 +95,25 @@ def view_to_reference_dict(view: View, *, histories: bool = True) -> dict[str, A
         }
         for e in role_edges
     }
-    return {
+    out: dict[str, Any] = {
         "nodes": {"object_nodes": objects, "event_nodes": events},
         "edges": {"event_object_edges": edges},
     }
+    supports = {
+        str(e.id): {
+            "edge_id": e.id,
+            "parent": e.parent,
+            "child": e.child,
+            "relation": e.relation,
+            "start": format_wall(e.start, tz),
+            "end": format_wall(e.end, tz) if e.end is not None else None,
+        }
+        for e in view.spatial_edge_list()
+        if e.parent in graph.objects
+    }
+    if supports:
+        out["edges"]["support_edges"] = supports
+    return out
 
 
 def graph_to_reference(graph: EventGroundingGraph) -> dict[str, Any]:
@@ -180,6 +202,17 @@ def reference_to_graph(
                 int(edge["from_event"]),
                 int(edge["to_object"]),
                 str(edge.get("object_role", "")),
+                id=int(edge.get("edge_id", key)),
+            )
+        for key, edge in (edges.get("support_edges") or {}).items():
+            where = f"edges.support_edges.{key}"
+            end = edge.get("end")
+            graph.add_spatial_edge(
+                int(edge["parent"]),
+                int(edge["child"]),
+                parse_wall(str(edge["start"]), timezone, field=f"{where}.start"),
+                parse_wall(str(end), timezone, field=f"{where}.end") if end is not None else None,
+                relation=str(edge.get("relation", "on")),
                 id=int(edge.get("edge_id", key)),
             )
     except KeyError as err:

@@ -555,8 +555,13 @@ class EventGroundingGraph:
         return [e.child for e in self.children_edges(room_id) if e.valid_at(t)]
 
     def room_of_object_at(self, object_id: int, t: int) -> int | None:
-        """Return the room containing ``object_id`` at ``t`` (latest-starting valid edge)."""
-        valid = [e for e in self.parent_edges(object_id) if e.valid_at(t)]
+        """Return the room containing ``object_id`` at ``t`` (latest-starting valid edge).
+
+        Only room parents count: a support edge's parent (the table under a mug) is an object.
+        """
+        valid = [
+            e for e in self.parent_edges(object_id) if e.parent in self.rooms and e.valid_at(t)
+        ]
         return max(valid, key=lambda e: e.start).parent if valid else None
 
     def time_span(self) -> tuple[int, int] | None:

@@ -45,6 +45,7 @@ from eggraph.ingest.layout import CAMERA_FILE, FrameOdometry, discover, parse_od
 from eggraph.ingest.observe import EventObservation, Sighting, observe_event
 from eggraph.ingest.records import RECORDS_FILE, read_records
 from eggraph.ingest.report import BuildReport, SightingRecord, Skipped
+from eggraph.ingest.support import SupportTracker, place_from_roles, place_kind
 from eggraph.perception.appearance import Appearance
 from eggraph.perception.camera import CameraIntrinsics, load_camera
 from eggraph.perception.captioning import (
@@ -302,6 +303,7 @@ class _Assembler:
         self.touched: set[int] = set()
         self.room_poses: dict[int, list[Vec3]] = {}
         self.placements: dict[int, _Placement] = {}
+        self.supports = SupportTracker(graph, self._extent)
 
     def add(self, obs: EventObservation) -> None:
         """Add one measured event: objects, positions, room, event node and edges."""
@@ -327,17 +329,53 @@ class _Assembler:
         )
         for sighting, obj in zip(obs.sightings, objects, strict=True):
             self._record(sighting, obj, room, obs)
+        roles = {o.id: caption.roles.get(o.name, "") for o in objects}
+        self._support(obs, objects, room, roles)
         self.graph.add_event(
             obs.start,
             obs.end,
             caption.summary,
             room=room.id,
-            roles={o.id: caption.roles.get(o.name, "") for o in objects},
+            roles=roles,
             poses=obs.poses,
             attributes={"source": obs.key},
         )
         self.room_poses.setdefault(room.id, []).extend(p.camera.position for p in obs.poses)
         self.report.events_added += 1
+
+    def _support(
+        self,
+        obs: EventObservation,
+        objects: list[ObjectNode],
+        room: RoomNode,
+        roles: Mapping[int, str],
+    ) -> None:
+        """Keep each object's support edge (what it rests on or in) at its first and last frame.
+
+        The event's furniture is placed first, so a table seen in this event holds what rests
+        on it now. At the last frame a role that puts the object on a place of the event
+        ("left on the table") wins over geometry, which a partial view of the place can miss.
+        """
+        for obj in objects:
+            if place_kind(obj.object_class) is not None:
+                self.supports.furnish(obj, room.id)
+        for s, obj in zip(obs.sightings, objects, strict=True):
+            if place_kind(obj.object_class) is not None:
+                continue
+            if s.first is not None:
+                self.supports.observe(obj, s.first_t, self._place_at(obj, s.first_t, room))
+            by_role = place_from_roles(obj, roles, self.graph)
+            if by_role is not None or s.last is not None:
+                place = by_role or self._place_at(obj, s.last_t, room)
+                self.supports.observe(obj, s.last_t, place)
+
+    def _place_at(self, obj: ObjectNode, t: int, room: RoomNode) -> tuple[ObjectNode, str] | None:
+        sample = obj.position_at(t)
+        return self.supports.place_at(sample.position, room.id) if sample is not None else None
+
+    def _extent(self, obj: ObjectNode) -> Extent | None:
+        placement = self._placement(obj)
+        return placement.extent if placement is not None else None
 
     def _room(self, name: str) -> RoomNode:
         try:
