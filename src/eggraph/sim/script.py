@@ -233,6 +233,17 @@ def run_script(world: World, seed: int, options: ScriptOptions, progress: bool =
         rooms=rooms,
         objects=objects,
         activities=activities,
+        supports={
+            s.name: {
+                "owner": s.owner,
+                "kind": s.kind,
+                "room": s.room,
+                "relation": "on",
+                "top": s.top,
+                "rect": list(s.rect),
+            }
+            for s in world.supports.values()
+        },
     )
 
 

@@ -8,7 +8,13 @@ answers are computed from (never an EGG). ``DIR/truth.json`` is its serialisatio
      "rooms": {name: {"kind", "centre": [x, y, z], "bounds": [[x0, y0], [x1, y1]]}},
      "objects": {name: {"object_class", "colour", "material", "pattern", "accent", "caption",
                         "portable", "history": [Placement, ...]}},
-     "activities": [Activity, ...]}
+     "activities": [Activity, ...],
+     "supports": {name: {"owner", "kind", "room", "relation", "top", "rect": [x0, y0, x1, y1]}}}
+
+``supports`` is the truth of where = place + room: each surface a placement's ``support`` names
+(a table's top, one plank of a shelf: ``white_shelf_0:1``), the furniture object that owns it,
+the relation an object resting there has to the owner (every simulated support is a surface:
+"on") and its top height and footprint (m). A log written before it existed reads as empty.
 
 A Placement ``{"time", "room", "support", "position", "state", "held", "activity"}`` holds from
 ``time`` (ns) until the next one; ``room``/``position`` are null while the object is away (out of
@@ -264,6 +270,14 @@ class TruthLog:
     rooms: dict[str, dict[str, Any]]
     objects: dict[str, TruthObject]
     activities: list[Activity]
+    supports: dict[str, dict[str, Any]] = field(default_factory=dict)
+
+    def owner_of(self, support: str | None) -> str | None:
+        """Return the furniture object that owns the support named ``support`` (None: none)."""
+        if support is None:
+            return None
+        found = self.supports.get(support)
+        return str(found["owner"]) if found is not None else support.split(":")[0]
 
     def to_json(self) -> dict[str, Any]:
         """Return the ``truth.json`` mapping."""
@@ -279,6 +293,7 @@ class TruthLog:
             "rooms": self.rooms,
             "objects": {name: obj.to_json() for name, obj in self.objects.items()},
             "activities": [a.to_json() for a in self.activities],
+            "supports": self.supports,
         }
 
     @staticmethod
@@ -313,6 +328,7 @@ class TruthLog:
                 rooms=data["rooms"],
                 objects=objects,
                 activities=[Activity.from_json(a) for a in data["activities"]],
+                supports=dict(data.get("supports") or {}),
             )
         except (KeyError, TypeError, ValueError, IndexError) as err:
             raise DatasetError(f"malformed truth log: {err!r}", file=source) from err
