@@ -13,10 +13,19 @@ import re
 
 import pytest
 
-from eggraph.clock import NS_PER_S, parse_wall
+from eggraph.clock import NS_PER_S, format_wall, parse_wall
 from eggraph.sim.phrasing import KINDS
-from eggraph.sim.questions import INFINITIVES, Question, csv_text, generate, jsonl_text
+from eggraph.sim.questions import (
+    CATEGORIES,
+    INFINITIVES,
+    Question,
+    csv_text,
+    generate,
+    jsonl_text,
+)
+from eggraph.sim.script import ScriptOptions, run_script
 from eggraph.sim.truth import Activity, Change, Involvement, Placement, TruthLog, TruthObject
+from eggraph.sim.world import build_world
 
 TZ = "Europe/Helsinki"
 COUNTER, TABLE, SHELF = "grey_counter_0", "wooden_table_0", "white_shelf_0:0"
@@ -426,3 +435,63 @@ def test_csv_and_jsonl_render_each_modality(log: TruthLog) -> None:
         if q.modality == "node":
             assert answer == repr(q.answer)
     assert jsonl_text(made).count("\n") == len(made)
+
+
+def test_where_support_names_the_furniture_by_its_looks_and_its_room(
+    questions: list[Question], log: TruthLog
+) -> None:
+    expected = {
+        "red_mug_0": "On the wooden table in the office.",
+        "white_mug_0": "On the grey counter in the coffee room.",
+        "black_phone_0": "On the grey counter in the coffee room.",
+    }
+    seen = {n for a in log.activities if a.observed for n in a.names()}
+    for q in _of(questions, "where_support"):
+        name = next(str(v) for k, v in q.facts if k == "object" and v in expected)
+        assert q.answer == expected[name], q
+        # The counter is no event's object: no graph of the observations can name it.
+        assert not q.answerable or COUNTER in seen
+    for q in _of(questions, "what_on"):
+        assert set(q.answer) <= set(expected), q
+
+
+def test_quantifiers_hold_over_every_day_and_every_use(questions: list[Question]) -> None:
+    for q in _of(questions, "every_day"):
+        if _kind_in(q.question, list(INFINITIVES)) == "make_coffee":  # on both days
+            assert q.answer is ("every day" in q.question), q
+    for q in _of(questions, "always_used_for"):
+        kind = _kind_in(q.question, ["make_coffee", "drink_coffee", "phone_call"])
+        if kind == "make_coffee":  # the red mug, then the white one
+            assert q.answer is False, q
+    for q in _of(questions, "ever_in_room"):
+        visits = {"red_mug_0": {"coffee_room", "office"}, "white_mug_0": {"coffee_room"}}
+        name = _object(q)
+        if name in visits:
+            room = "office" if "office" in q.question else "coffee_room"
+            assert q.answer is (room in visits[name]), q
+
+
+def test_ordinals_and_categories(questions: list[Question], log: TruthLog) -> None:
+    coffees = sorted(a.start for a in log.activities if a.kind == "make_coffee")
+    for q in _of(questions, "nth_time"):
+        if "coffee" in q.question and q.window is None:
+            assert q.answer == "2025-07-22 10:00:00" == format_wall(coffees[1], TZ), q
+    for q in _of(questions, "category_used"):
+        category = next(c for c in CATEGORIES if c in q.question)
+        assert q.answer and all(
+            log.objects[n].object_class in CATEGORIES[category] for n in q.answer
+        )
+
+
+def test_used_between_lists_what_was_used_between_the_two_anchor_events() -> None:
+    log = run_script(build_world(5), 5, ScriptOptions(days=3))
+    made = list(generate(log, seed=5, count=400, unanswerable_share=1.0))
+    found = _of(made, "used_between")
+    events = {a.id: a for a in log.activities}
+    for q in found:
+        ids = [v for k, v in q.facts if k == "event"]
+        anchors = sorted((events[i] for i in ids), key=lambda a: a.start)
+        first, last = anchors[0], anchors[-1]
+        assert first.kind == last.kind
+        inside = {n for a in anchors[1:-1] for n in a.names()}
+        assert q.answer == sorted(inside), q

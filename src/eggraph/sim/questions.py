@@ -19,6 +19,14 @@ HH:MM:SS`` in the scene timezone). ``questions.jsonl`` has one record per questi
      "intent": str, "facts": [{"kind": "event", "id": int} | {"kind": "object", "name": str}],
      "answerable": bool, "window": [start, end] | null, "seed": int}
 
+Beyond the paper's kinds the intents cover anchored sequences (``used_between``: what was used
+between two events of one kind), ordinals beyond first and last (``nth_time``,
+``nth_time_object``), quantifiers (``every_day``, ``always_used_for``, ``ever_in_room``),
+categories of the simulator's classes (``category_used``, ``CATEGORIES``) and support places
+(``where_support``: "on the white desk in the office"; ``what_on``). A support-place question is
+answerable only when the furniture was an object of an observed event: a graph of the
+observations has no other node for it.
+
 with ``answer`` a string (text), a bool (binary), a sorted list of object names (node), a time
 string (time_point), [start, end] time strings (time_interval), seconds (duration) or [x, y, z]
 metres in the map frame (position).
@@ -32,6 +40,7 @@ from collections import Counter
 from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass
 from datetime import date, timedelta
+from itertools import pairwise
 from typing import Any
 
 from eggraph.clock import NS_PER_S, format_wall, parse_wall, to_datetime
@@ -76,6 +85,15 @@ INFINITIVES: dict[str, tuple[str, ...]] = {
     "throw_away": ("throw something away",),
 }
 
+#: Categories of the simulator's own classes (class → category facts the questions ask by).
+CATEGORIES: dict[str, tuple[str, ...]] = {
+    "kitchen appliances": ("coffee_machine", "kettle"),
+    "electronic devices": ("phone", "laptop", "tv", "coffee_machine"),
+    "drinking vessels": ("mug", "paper_cup", "water_bottle"),
+    "pieces of furniture": ("table", "desk", "chair", "shelf", "counter", "bench", "sofa"),
+}
+
+_ORDINALS = ("first", "second", "third", "fourth")
 _NUMBER_WORDS = ("zero", "one", "two", "three", "four", "five", "six")
 _PLURALS = {
     "mug": "mugs",
@@ -183,6 +201,16 @@ class _Index:
         owner = self.log.objects[support.split(":")[0]]
         room = owner.history[0].room or ""
         return f"the {NOUNS[owner.object_class][0]} in the {room.replace('_', ' ')}"
+
+    def place_phrase(self, support: str) -> str:
+        """Return "the white desk in the office": the furniture under a support, and its room."""
+        owner = self.log.objects[self.log.owner_of(support) or support]
+        room = (owner.history[0].room or "").replace("_", " ")
+        return f"the {owner.colour} {NOUNS[owner.object_class][0]} in the {room}"
+
+    def seen_objects(self) -> set[str]:
+        """Return the objects of observed activities: the only ones a graph of them can name."""
+        return {n for a in self.activities if a.observed for n in a.names()}
 
     def room_phrase(self, room: str | None) -> str:
         return (room or "nowhere").replace("_", " ")
@@ -890,6 +918,255 @@ def _did_doing(index: _Index, dice: Dice) -> Question | None:
     )
 
 
+def _used_between(index: _Index, dice: Dice) -> Question | None:
+    """Sequence anchored on two other events: "which objects were used between the two calls?"."""
+    kind = dice.pick(sorted(k for k in index.by_kind if k in INFINITIVES))
+    acts = index.by_kind[kind]
+    pairs = [
+        (a, b)
+        for a, b in pairwise(acts)
+        if index.day_of(a.start) == index.day_of(b.start)
+    ]
+    if not pairs:
+        return None
+    first, second = dice.pick(pairs)
+    day = index.day_of(first.start)
+    window = (index.at(day, 0), index.at(day, 24))
+    same_day = index.within(window, observed=False, kind=kind)
+    seen_day = index.within(window, observed=True, kind=kind)
+    k = same_day.index(first)
+
+    def between(observed: bool) -> tuple[list[str], list[Activity]]:
+        acts = [
+            a
+            for a in index.within((first.end, second.start), observed)
+            if a.id not in (first.id, second.id)
+        ]
+        return sorted({n for a in acts for n in a.names()}), acts
+
+    names, inside = between(False)
+    seen, _ = between(True)
+    if not names:
+        return None
+    gerund = dice.pick(phrasing.KINDS[kind].gerunds)
+    phrase = _day_phrase(index, day, dice)
+    if len(same_day) == 2:
+        anchors = f"the two times the person was {gerund} {phrase}"
+    else:
+        anchors = (
+            f"the {_ORDINALS[k]} and the {_ORDINALS[k + 1]} time the person was {gerund} {phrase}"
+            if k + 1 < len(_ORDINALS)
+            else ""
+        )
+    if not anchors:
+        return None
+    text = dice.pick(
+        (
+            f"Which objects were used between {anchors}?",
+            f"What did the person use between {anchors}?",
+        )
+    )
+    answerable = first.observed and second.observed and seen == names and seen_day == same_day
+    facts = _facts([first, second, *inside], names)
+    return Question(text, "node", names, "used_between", facts, answerable, window)
+
+
+def _nth_time(index: _Index, dice: Dice) -> Question | None:
+    """Ordinals beyond first and last: "when did the person make coffee for the second time?"."""
+    kind = dice.pick(sorted(k for k in index.by_kind if k in INFINITIVES))
+    if dice.chance(0.5):
+        day = index.day_of(dice.pick(index.by_kind[kind]).start)
+        window: tuple[int, int] | None = (index.at(day, 0), index.at(day, 24))
+        phrase = " " + _day_phrase(index, day, dice)
+    else:
+        window, phrase = None, ""
+    span = window or (index.activities[0].start, index.log.now + 1)
+    truth = index.within(span, observed=False, kind=kind)
+    seen = index.within(span, observed=True, kind=kind)
+    if len(truth) < 2:
+        return None
+    n = dice.index(min(len(truth), len(_ORDINALS)) - 1) + 1
+    target = truth[n]
+    ordinal = _ORDINALS[n]
+    answerable = len(seen) > n and seen[n] is target
+    role = USES.get(kind)
+    if role is not None and dice.chance(0.4):
+        used = sorted(i.name for i in target.involved if i.role == role[0])
+        noun = NOUNS[index.log.objects[used[0]].object_class][0] if used else "object"
+        gerund = dice.pick(phrasing.KINDS[kind].gerunds)
+        text = f"Which {noun} was used the {ordinal} time the person was {gerund}{phrase}?"
+        facts = _facts([target], used)
+        return Question(text, "node", used, "nth_time_object", facts, answerable, window)
+    infinitive = dice.pick(INFINITIVES[kind])
+    text = dice.pick(
+        (
+            f"When did the person {infinitive} for the {ordinal} time{phrase}?",
+            f"At what time did the person {infinitive} for the {ordinal} time{phrase}?",
+        )
+    )
+    wall = index.wall(target.start)
+    return Question(text, "time_point", wall, "nth_time", _facts([target]), answerable, window)
+
+
+def _every_day(index: _Index, dice: Dice) -> Question | None:
+    """Quantifier over days: "did the person make coffee every day?"."""
+    kind = dice.pick(sorted(k for k in index.by_kind if k in INFINITIVES))
+    days = range(index.log.days)
+
+    def daily(observed: bool) -> bool:
+        found = {index.day_of(a.start) for a in index.by_kind[kind] if a.observed or not observed}
+        return all(d in found for d in days)
+
+    truth = daily(False)
+    infinitive = dice.pick(INFINITIVES[kind])
+    text = dice.pick(
+        (
+            f"Did the person {infinitive} every day?",
+            f"Was there a day on which the person did not {infinitive}?",
+        )
+    )
+    answer = truth if "every day" in text else not truth
+    acts = index.by_kind[kind][-20:]
+    return Question(text, "binary", answer, "every_day", _facts(acts), truth == daily(True))
+
+
+def _always_used_for(index: _Index, dice: Dice) -> Question | None:
+    """Universal quantifier over uses: "was the red mug always used for coffee?"."""
+    kind = dice.pick([k for k in USES if k in index.by_kind])
+    role, _ = USES[kind]
+    used = sorted({i.name for a in index.by_kind[kind] for i in a.involved if i.role == role})
+    if not used:
+        return None
+    name = dice.pick(used)
+
+    def always(observed: bool) -> bool | None:
+        acts = [a for a in index.by_kind[kind] if a.observed or not observed]
+        if not acts:
+            return None
+        return all(any(i.name == name and i.role == role for i in a.involved) for a in acts)
+
+    truth = always(False)
+    ref = index.ref(name, dice)
+    purpose = dice.pick(phrasing.KINDS[kind].purposes)
+    gerund = dice.pick(phrasing.KINDS[kind].gerunds)
+    text = dice.pick(
+        (
+            f"Was {ref} always the one used {purpose}?",
+            f"Did the person always use {ref} {purpose}?",
+            f"Was {ref} used every time the person was {gerund}?",
+        )
+    )
+    acts = index.by_kind[kind][-20:]
+    return Question(
+        text, "binary", bool(truth), "always_used_for", _facts(acts, [name]), always(True) == truth
+    )
+
+
+def _ever_in_room(index: _Index, dice: Dice) -> Question | None:
+    """Existential quantifier over an object's history: "was X ever in room Y?"."""
+    name = dice.pick(_portable_names(index))
+    history = index.log.objects[name].history
+    rooms = sorted(index.log.rooms)
+    visited = sorted({p.room for p in history if p.room is not None})
+    room = dice.pick(visited if visited and dice.chance(0.5) else rooms)
+    truth = room in visited
+    seen = [a for a in index.by_object[name] if a.observed and a.room == room]
+    ref = index.ref(name, dice)
+    where = index.room_phrase(room)
+    text = dice.pick((f"Was {ref} ever in the {where}?", f"Has {ref} ever been in the {where}?"))
+    return Question(
+        text, "binary", truth, "ever_in_room", _facts(seen[-20:], [name]), truth == bool(seen)
+    )
+
+
+def _category_used(index: _Index, dice: Dice) -> Question | None:
+    """Categories: "which kitchen appliances were used this morning?" (``CATEGORIES``)."""
+    category = dice.pick(sorted(CATEGORIES))
+    classes = CATEGORIES[category]
+    pool = [
+        a
+        for a in index.activities
+        if any(index.log.objects[n].object_class in classes for n in a.names())
+    ]
+    if not pool:
+        return None
+    observed = [a for a in pool if a.observed]
+    anchor = dice.pick(observed if observed and dice.chance(0.8) else pool)
+    when, window = _window_for(index, anchor, dice)
+
+    def used(observed: bool) -> tuple[list[str], list[Activity]]:
+        acts = index.within(window, observed)
+        names = {n for a in acts for n in a.names() if index.log.objects[n].object_class in classes}
+        return sorted(names), [a for a in acts if set(a.names()) & names]
+
+    names, acts = used(False)
+    seen, _ = used(True)
+    text = dice.pick(
+        (f"Which {category} were used {when}?", f"What {category} did the person use {when}?")
+    )
+    return Question(
+        text, "node", names, "category_used", _facts(acts, names), names == seen, window
+    )
+
+
+def _where_support(index: _Index, dice: Dice) -> Question | None:
+    """Where = place + room: "where is the red mug?" → "On the white desk in the office."."""
+    name = dice.pick(_portable_names(index))
+    truth = index.log.objects[name].at(index.log.now)
+    if truth.room is None or truth.support is None:
+        return None
+    history = index.by_object[name]
+    seen = _last(history, observed=True)
+    belief = _involvement(seen, name).after if seen else None
+    owner = index.log.owner_of(truth.support)
+    answerable = (
+        belief is not None
+        and (belief.room, index.log.owner_of(belief.support)) == (truth.room, owner)
+        and owner in index.seen_objects()
+    )
+    ref = index.ref(name, dice)
+    text = dice.pick(
+        (
+            f"Where is {ref}?",
+            f"What is {ref} on, and in which room?",
+            f"On which piece of furniture is {ref} now?",
+        )
+    )
+    truth_act = _last(history, observed=False)
+    facts = _facts([truth_act] if truth_act else [], [name, owner or name])
+    answer = phrasing.capitalised(f"on {index.place_phrase(truth.support)}.")
+    return Question(text, "text", answer, "where_support", facts, answerable)
+
+
+def _what_on(index: _Index, dice: Dice) -> Question | None:
+    """What rests on a piece of furniture now: "what is on the wooden table in the office?"."""
+    now = index.log.now
+    holders: dict[str, list[str]] = {}
+    for name in _portable_names(index):
+        placement = index.log.objects[name].at(now)
+        owner = index.log.owner_of(placement.support) if placement.room is not None else None
+        if owner is not None:
+            holders.setdefault(owner, []).append(name)
+    if not holders:
+        return None
+    owner = dice.pick(sorted(holders))
+    truth = sorted(holders[owner])
+
+    def believed(name: str) -> str | None:
+        seen = _last(index.by_object[name], observed=True)
+        after = _involvement(seen, name).after if seen else None
+        return index.log.owner_of(after.support) if after and after.room else None
+
+    belief = sorted(n for n in _portable_names(index) if believed(n) == owner)
+    place = index.ref(owner, dice)
+    if " named " in place:
+        return None  # furniture people cannot tell apart by looks or room
+    text = dice.pick((f"What is on {place} now?", f"Which objects are on {place} at the moment?"))
+    answerable = belief == truth and owner in index.seen_objects()
+    acts = [a for n in truth for a in index.by_object[n][-1:]]
+    return Question(text, "node", truth, "what_on", _facts(acts, [*truth, owner]), answerable)
+
+
 #: Each intent with its weight in the mix (roughly the paper's modality shares, then the new ones).
 INTENTS: tuple[tuple[str, Maker, float], ...] = (
     ("where_last_seen", _where_last_seen, 1.0),
@@ -911,6 +1188,14 @@ INTENTS: tuple[tuple[str, Maker, float], ...] = (
     ("duration", _duration, 0.9),
     ("position_last_seen", _position_last_seen, 0.5),
     ("position_now", _position_now, 0.5),
+    ("used_between", _used_between, 0.6),
+    ("nth_time", _nth_time, 0.8),
+    ("every_day", _every_day, 0.5),
+    ("always_used_for", _always_used_for, 0.6),
+    ("ever_in_room", _ever_in_room, 0.6),
+    ("category_used", _category_used, 0.7),
+    ("where_support", _where_support, 0.8),
+    ("what_on", _what_on, 0.6),
 )
 
 
