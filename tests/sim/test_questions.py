@@ -489,7 +489,7 @@ def test_used_between_lists_what_was_used_between_the_two_anchor_events() -> Non
     found = _of(made, "used_between")
     events = {a.id: a for a in log.activities}
     for q in found:
-        ids = [v for k, v in q.facts if k == "event"]
+        ids = [int(v) for k, v in q.facts if k == "event"]
         anchors = sorted((events[i] for i in ids), key=lambda a: a.start)
         first, last = anchors[0], anchors[-1]
         assert first.kind == last.kind
