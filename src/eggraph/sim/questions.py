@@ -922,11 +922,7 @@ def _used_between(index: _Index, dice: Dice) -> Question | None:
     """Sequence anchored on two other events: "which objects were used between the two calls?"."""
     kind = dice.pick(sorted(k for k in index.by_kind if k in INFINITIVES))
     acts = index.by_kind[kind]
-    pairs = [
-        (a, b)
-        for a, b in pairwise(acts)
-        if index.day_of(a.start) == index.day_of(b.start)
-    ]
+    pairs = [(a, b) for a, b in pairwise(acts) if index.day_of(a.start) == index.day_of(b.start)]
     if not pairs:
         return None
     first, second = dice.pick(pairs)
