@@ -159,6 +159,11 @@ FULL_MATCH = 0.85
 0.85). Below it — a fuzzy match, a caption missing one of a long description's concepts
 (``grounding.PARTIAL``) — the best score caps the answer's confidence."""
 
+_RESTING = frozenset(["on", "in", "inside", "under"])
+_RESTS_ON = re.compile(r"\b(?:on|in|inside|under)\s*(?:,|\band\b)")
+"""A resting preposition left without its object before a second clause: "what is the book on,
+and in which room?"."""
+
 _IGNORED_COST = 0.85
 """Confidence kept per question word that matched nothing in the graph and was set aside."""
 
@@ -1015,6 +1020,9 @@ class _Solver:
             r.confidence = min(r.confidence, _COUNTED)
 
     def objects(self, r: _Result) -> None:
+        rests = self.rests_on(r)
+        if rests is not None:
+            return
         chosen = self.came_from(r) or self.select_objects(r)
         r.nodes = [self.graph.objects[o].name for o in chosen]
         r.nodes_used = chosen + [n for n in r.nodes_used if n not in chosen]
@@ -1140,6 +1148,41 @@ class _Solver:
             r.because = (
                 f"event {_cite(event, self.tz)} is the last one of {obj.name} (node {obj.id})"
             )
+
+    def rests_on(self, r: _Result) -> str | None:
+        """Answer "what is X on?" / "what is X in, and in which room?": the support or container
+        of the named object at the question's moment, as the holder (node) and the place with
+        its room (text); None when the question is not that."""
+        a = self.a
+        if (
+            not (a.stranded in _RESTING or _RESTS_ON.search(a.question.lower()))
+            or not a.copula
+            or a.main.concepts
+            or a.target is None
+            or a.target.generic
+        ):
+            return None
+        targets = self.target_ids()
+        if len(targets) != 1:
+            return None
+        obj = self.graph.objects[next(iter(targets))]
+        t = self.now if a.present and a.time.point is None else self.moment()
+        support = self.support_at(obj, t)
+        if support is None:
+            return None
+        edge, holder = support
+        room = self.room_at(obj, t, r)
+        place = f"{'in' if edge.relation == 'in' else 'on'} the {_spoken_object(holder)}"
+        where = f" in the {_spoken(self.graph.rooms[room].name)}" if room is not None else ""
+        r.nodes = [holder.name]
+        r.text = place + where
+        r.nodes_used += [holder.id, obj.id] + ([room] if room is not None else [])
+        r.edges_used.append(edge.id)
+        r.because = f"{obj.name} (node {obj.id}) was {place}{where} at {self._wall(t)} (spatial edge {edge.id})"
+        self.trace.append(
+            f"support of {obj.name} at {self._wall(t)} -> {holder.name} (edge {edge.id})"
+        )
+        return r.text
 
     def came_from(self, r: _Result) -> list[int]:
         """Return the support or container a named object came from ("where did the new tube

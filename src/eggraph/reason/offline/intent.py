@@ -905,9 +905,15 @@ class Analyzer:
             a.rank_by = "duration"
         a.total = bool(_TOTAL_WORDS & words)
         a.seen = bool(_SEEN_WORDS & words)
-        for i in idx:
+        for k, i in enumerate(idx):
+            nxt = tokens[idx[k + 1]].text if k + 1 < len(idx) else ""
+            if nxt in ("which", "what", "and", ",") and tokens[i].text in ("on", "in"):
+                continue  # "a day on which", "what is it on, and ...": a preposition, not a state
             if tokens[i].text in STATE_WORDS and tokens[i].text not in ("working",):
                 a.state = tokens[i].text
+        if re.search(r"\b(?:is|was)\s+there\s+(?:a|any|one)\s+day\b", a.question.lower()):
+            # "was there a day on which I did not ...": not every day
+            a.every = "day"
 
     def _target(self, a: Analysis, tokens: list[Token], info: dict[str, object]) -> Mention | None:
         mentions = a.main.mentions

@@ -99,7 +99,9 @@ class OfflinePlanner:
                 # "after X" when X never happened: nothing qualifies
                 return frozenset(), frozenset()
         targets = (
-            best_candidates(a.target) if a.target is not None and not a.target.generic else set()
+            best_candidates(a.target)
+            if a.target is not None and not a.target.generic and a.every != "time"
+            else set()  # "always X?" must see the occasions without X too
         )
         if main.concepts and _single(a) and not needs_history(a):
             return frozenset(), frozenset(self._occasions(a, view, targets, now) | anchors)
