@@ -111,3 +111,22 @@ def test_between_two_occasions_keeps_what_happened_in_between(
     assert related.endswith("-> events 25")  # between the last two coffee occasions, 24 and 26
     once = memory.ask("What did I do between the two times I made coffee yesterday?", now=NOW)
     assert once.confidence == 0  # one coffee that day: nothing to look between
+
+
+def test_the_planner_derives_i_q_from_the_program(office_graph: EventGroundingGraph) -> None:
+    """Stage 1's T_Q and L_Q are the main scan's window and rooms; a room the question asks
+    about ("is the mug in the office?") is the query's, not a filter on events."""
+    from eggraph.reason.offline import OfflinePlanner
+
+    engine = OfflineEngine()
+    planner = OfflinePlanner(engine)
+    now = parse_wall(NOW, TZ)
+    question = "What did I do in the office yesterday?"
+    program = engine.program(office_graph, question, now)
+    window, rooms = planner.stage1(question, office_graph, now)
+    assert program.main is not None and rooms == program.main.room_ids
+    assert {office_graph.rooms[r].name for r in rooms} == {"office"}
+    assert window is not None and (window.start, window.end) == program.main.span
+    asked = engine.program(office_graph, "Is the red mug in the office?", now)
+    assert "in_room='office'" in str(asked)
+    assert planner.stage1("Is the red mug in the office?", office_graph, now)[1] is None

@@ -14,6 +14,7 @@ from eggraph.errors import ReasonerError
 from eggraph.graph import EventGroundingGraph
 from eggraph.reason.offline.grounding import GraphIndex
 from eggraph.reason.offline.intent import Analysis, Analyzer
+from eggraph.reason.offline.program import Program, compile_program
 from eggraph.reason.offline.semantic import SemanticMatcher, default_matcher
 
 
@@ -60,3 +61,8 @@ class OfflineEngine:
         if len(self._analyses) > self._cache_size:
             self._analyses.popitem(last=False)
         return result
+
+    def program(self, graph: EventGroundingGraph, question: str, now: int) -> Program:
+        """Return the ``Program`` of ``question`` at ``now`` as read (before an answer's modality
+        may refocus it): what the planner derives I_Q from."""
+        return compile_program(self.analysis(graph, question, now), graph.timezone)

@@ -18,10 +18,10 @@ from eggraph.prune import TimeWindow
 from eggraph.reason.offline.engine import OfflineEngine
 from eggraph.reason.offline.grounding import GraphIndex
 from eggraph.reason.offline.intent import Analysis, Focus
+from eggraph.reason.offline.program import Relate, Scan
 from eggraph.reason.offline.selection import (
     anchor_events,
     best_candidates,
-    constraint_rooms,
     involves,
     is_static,
     mentions_word,
@@ -44,11 +44,16 @@ class OfflinePlanner:
     def stage1(
         self, question: str, graph: EventGroundingGraph, now: int
     ) -> tuple[TimeWindow | None, frozenset[int] | None]:
-        """Return (T_Q, L_Q) for ``question`` asked at ``now`` (ns)."""
+        """Return (T_Q, L_Q) for ``question`` asked at ``now`` (ns), from its program: the main
+        scan's window (narrowed to one side of the anchor's occasions under a ``Relate``) and
+        the rooms that restrict its events."""
         analysis = self.engine.analysis(graph, question, now)
+        program = self.engine.program(graph, question, now)
         index = self.engine.index(graph)
-        window = time_window(analysis, index.longest_event)
-        if analysis.anchor is not None:
+        main = program.main
+        window = time_window(main, index.longest_event) if main is not None else None
+        relate = program.source
+        if isinstance(relate, Relate):
             anchors = anchor_events(analysis, graph.view(), index) | anchor_events(
                 analysis, graph.view(), index, second=True
             )
@@ -57,9 +62,9 @@ class OfflinePlanner:
                 hi = max(graph.events[e].end for e in anchors)
                 start = window.start if window else None
                 end = window.end if window else None
-                if analysis.relation in ("after", "between"):
+                if relate.relation in ("after", "between"):
                     start = lo if start is None else max(start, lo)
-                if analysis.relation in ("before", "between"):
+                if relate.relation in ("before", "between"):
                     end = hi if end is None else min(end, hi)
                 if start is not None and end is not None and end < start:
                     start, end = end, start
@@ -68,8 +73,8 @@ class OfflinePlanner:
             # the memory as of ``now``: what happened later has not been observed yet
             start = window.start if window is not None else None
             window = TimeWindow(start if start is None or start <= now else now, now)
-        rooms = constraint_rooms(analysis)
-        return window, (frozenset(rooms) if rooms else None)
+        rooms = main.room_ids if main is not None else frozenset()
+        return window, (rooms if rooms else None)
 
     def stage2(
         self, question: str, graph: EventGroundingGraph, view: View, now: int
@@ -143,7 +148,8 @@ class OfflinePlanner:
         if not docs:
             return set()
         floor = max(docs.values()) - _TIER
-        window = time_window(a, index.longest_event)
+        program = self.engine.program(graph, a.question, now)
+        window = time_window(program.main, index.longest_event) if program.main else None
         lo = window.start if window is not None else None
         hi = now if window is None or window.end is None else min(window.end, now)
         landmarks = [m for m in a.landmarks if m.candidates]
@@ -209,13 +215,13 @@ def _single(a: Analysis) -> bool:
     )
 
 
-def time_window(analysis: Analysis, longest_event_ns: int) -> TimeWindow | None:
-    """Return T_Q for an analysis: its window, or an instant widened by the longest event."""
-    time = analysis.time
-    start, end = time.start, time.end
-    if time.point is not None and start is None and end is None:
+def time_window(scan: Scan, longest_event_ns: int) -> TimeWindow | None:
+    """Return T_Q for a program's scan: its window, or its instant widened by the longest event
+    (so that F^T's T ⊆ T_Q keeps the event in progress then)."""
+    start, end = scan.span if scan.span is not None else (None, None)
+    if scan.point is not None and start is None and end is None:
         pad = longest_event_ns + _POINT_SLACK_NS
-        start, end = time.point - pad, time.point + pad
+        start, end = scan.point - pad, scan.point + pad
     if start is None and end is None:
         return None
     return TimeWindow(start, end)

@@ -27,6 +27,7 @@ from dataclasses import dataclass, field
 
 from eggraph.clock import format_wall
 from eggraph.reason.offline.intent import Analysis, Clause, Focus, Mention
+from eggraph.reason.offline.selection import best_rooms, constraint_rooms, room_is_predicate
 
 
 @dataclass(frozen=True)
@@ -42,6 +43,12 @@ class Scan:
     missing: tuple[str, ...] = ()
     ignored: tuple[str, ...] = ()
     clause: str = "main"
+    span: tuple[int | None, int | None] | None = field(default=None, repr=False, compare=False)
+    """The window in ns (either side None = open), as the planner's T_Q reads it."""
+    point: int | None = field(default=None, repr=False, compare=False)
+    """The instant asked about, in ns: T_Q is widened around it by the longest event."""
+    room_ids: frozenset[int] = field(default=frozenset(), repr=False, compare=False)
+    """The rooms that restrict the scan's events: the planner's L_Q."""
 
     @property
     def empty(self) -> bool:
@@ -147,6 +154,18 @@ class Program:
     def __str__(self) -> str:
         return str(self.root)
 
+    @property
+    def source(self) -> Scan | Relate | None:
+        """Return the program's event node below any ``Choose``."""
+        node = self.root.events
+        return node.source if isinstance(node, Choose) else node
+
+    @property
+    def main(self) -> Scan | None:
+        """Return the scan of the main clause (below any ``Relate`` and ``Choose``)."""
+        node = self.source
+        return node.events if isinstance(node, Relate) else node
+
 
 def compile_program(a: Analysis, tz: str) -> Program:
     """Return the program of a read question ``a`` (times printed in zone ``tz``)."""
@@ -178,7 +197,12 @@ def compile_program(a: Analysis, tz: str) -> Program:
 def _scan(clause: Clause, a: Analysis, tz: str, *, anchor: bool = False) -> Scan:
     time = a.anchor_time if anchor else a.time
     window = at = None
+    span = None
+    point = None
     if time is not None:
+        if time.start is not None or time.end is not None:
+            span = (time.start, time.end)
+        point = time.point
         if time.start is not None or time.end is not None:
             lo = format_wall(time.start, tz) if time.start is not None else "start"
             hi = format_wall(time.end, tz) if time.end is not None else "now"
@@ -187,16 +211,20 @@ def _scan(clause: Clause, a: Analysis, tz: str, *, anchor: bool = False) -> Scan
             window = "ever"
         if time.point is not None and (anchor or (time.start is None and a.focus in _AT_EVENT)):
             at = format_wall(time.point, tz)
+    rooms = (best_rooms(clause.rooms) if clause.rooms else set()) if anchor else constraint_rooms(a)
     return Scan(
         activity=tuple(c.text for c in clause.concepts),
         objects=tuple(m.text for m in clause.mentions if not m.generic and not _is_target(m, a)),
-        rooms=tuple(clause.room_words),
+        rooms=tuple(clause.room_words) if rooms else (),
         window=window,
         at=at,
         light=clause.light,
         missing=tuple(clause.missing),
         ignored=tuple(clause.ignored),
         clause="anchor" if anchor else "main",
+        span=span,
+        point=point,
+        room_ids=frozenset(rooms),
     )
 
 
@@ -220,6 +248,8 @@ def _choice(a: Analysis) -> str | None:
 
 def _modifiers(a: Analysis) -> tuple[str, ...]:
     out = []
+    if a.main.rooms and room_is_predicate(a):
+        out.append("in_room=" + "|".join(repr(w) for w in a.main.room_words))
     if a.rank is not None and a.rank_by == "count":
         out.append(f"rank={a.rank} often")
     if a.every:
