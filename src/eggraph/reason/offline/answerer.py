@@ -821,9 +821,8 @@ class _Solver:
             Focus.STATE: self.state,
         }[a.focus]
         handler(r)
-        shown = r.nodes if r.nodes is not None else r.text
         self.trace.append(
-            f"{self.program.root.kind} -> {str(shown)[:120]!r} (nodes {_short(r.nodes_used)})"
+            f"{self.program.root.kind} -> {_shown(r, self.tz)} (nodes {_short(r.nodes_used)})"
         )
         return r
 
@@ -1729,6 +1728,23 @@ def _cite(event: EventNode, tz: str) -> str:
 def _ids(events: Sequence[EventNode]) -> str:
     ids = [str(e.id) for e in events]
     return ", ".join(ids[:8]) + (f" and {len(ids) - 8} more" if len(ids) > 8 else "")
+
+
+def _shown(r: _Result, tz: str) -> str:
+    """Return the value a projection produced, for the trace: the first form it filled."""
+    if r.boolean is not None:
+        return "yes" if r.boolean else "no"
+    if r.nodes is not None:
+        return ", ".join(r.nodes) or "none"
+    if r.text is not None:
+        return repr(r.text[:120])
+    if r.interval is not None and r.interval[0] != r.interval[1] and r.duration is None:
+        return f"{format_wall(r.interval[0], tz)}..{format_wall(r.interval[1], tz)}"
+    if r.time is not None:
+        return format_wall(r.time, tz)
+    if r.duration is not None:
+        return _fmt_duration(r.duration)
+    return _fmt_position(r.position) if r.position is not None else "nothing"
 
 
 def _short(ids: Sequence[int]) -> str:
