@@ -30,14 +30,14 @@ FLOORS = {
     "batch_b1": 0.40,
     "batch_b2": 0.60,
     "batch_b3": 0.61,
-    "batch_b4": 0.53,
+    "batch_b4": 0.55,
     "batch_c1": 0.60,
-    "batch_c2": 0.41,
+    "batch_c2": 0.45,
     "batch_c3": 0.58,
-    "batch_c4": 0.54,
-    "batch_d1": 0.60,
-    "batch_d2": 0.54,
-    "batch_d3": 0.67,
+    "batch_c4": 0.56,
+    "batch_d1": 0.62,
+    "batch_d2": 0.57,
+    "batch_d3": 0.68,
 }
 """Mean score over each batch's answerable questions, as reached (first contact is lower)."""
 
@@ -77,8 +77,8 @@ def test_confidence_separates_right_from_wrong(scored: dict[str, list[AuditRow]]
     right answers above wrong ones (AUROC) — far from the issue's 0.95 / 0.90, but held."""
     rows = [r for batch in scored.values() for r in batch]
     figures = calibration(rows)
-    assert figures["accuracy_at"] is not None and figures["accuracy_at"] >= 0.80
-    assert figures["auroc"] is not None and figures["auroc"] >= 0.76
+    assert figures["accuracy_at"] is not None and figures["accuracy_at"] >= 0.82
+    assert figures["auroc"] is not None and figures["auroc"] >= 0.77
 
 
 def test_an_unanswerable_question_is_right_only_when_the_answer_says_unsure() -> None:

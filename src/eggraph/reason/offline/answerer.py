@@ -139,6 +139,8 @@ _BEING_SOMEWHERE = frozenset(
 _STATE_ALIASES = {"running": "on", "shut": "closed", "lit": "on", "opened": "open"}
 """State words that name the same state as a device log's "on" / "closed"."""
 
+_FEW = 3
+"""More objects than this answering a question about one role is a list, not an answer."""
 _ABSENCE = 0.75
 """Confidence of a "no" that rests on no matching event having been observed."""
 _COUNTED = 0.7
@@ -595,6 +597,15 @@ class _Solver:
             changes = self.state_changes(targets or set(graph.objects))
             if changes:
                 r.because = self._cite_changes(changes, r)
+                if a.rank is not None and a.rank_by == "count":
+                    # "which lamp was turned on most often?": the changes per object decide
+                    tally = Counter(obj.id for _, obj in changes)
+                    best = max(tally.values()) if a.rank == "most" else min(tally.values())
+                    chosen = [o for o, n in tally.items() if n == best]
+                    if len(chosen) > 1:
+                        r.confidence = min(r.confidence, 0.5)
+                    r.because += f"; {'most' if a.rank == 'most' else 'fewest'}: {best} changes"
+                    return sorted(chosen, key=lambda o: graph.objects[o].name)
                 return sorted({obj.id for _, obj in changes}, key=lambda o: graph.objects[o].name)
         events = self.events()
         used = self.objects_of(events)
@@ -1023,6 +1034,9 @@ class _Solver:
         if rests is not None:
             return
         chosen = self.came_from(r) or self.select_objects(r)
+        if self.a.stranded is not None and len(chosen) > _FEW:
+            # "what did I scrub it with?" asks for one thing: a long list means no role told
+            r.confidence = min(r.confidence, _DESCRIBED)
         r.nodes = [self.graph.objects[o].name for o in chosen]
         r.nodes_used = chosen + [n for n in r.nodes_used if n not in chosen]
         r.text = ", ".join(r.nodes) if r.nodes else "none"
@@ -1156,7 +1170,7 @@ class _Solver:
         if (
             not (a.stranded in _RESTING or _RESTS_ON.search(a.question.lower()))
             or not a.copula
-            or a.main.concepts
+            or any(not (c.alternatives[0][0] <= _BEING_SOMEWHERE) for c in a.main.concepts)
             or a.target is None
             or a.target.generic
         ):
@@ -1297,6 +1311,19 @@ class _Solver:
             r.nodes_used += [obj.id, edge.parent]
             r.because = f"spatial edge {edge.id} puts {obj.name} in {self.graph.rooms[edge.parent].name} from {self._wall(edge.start)}"
             return
+        held = self.support_spans() if a.focus is Focus.INTERVAL else None
+        if held is not None:
+            obj, edges = held
+            edge = edges[0] if a.order == "first" else edges[-1]
+            end = edge.end if edge.end is not None else self.now
+            r.time, r.interval = edge.start, (edge.start, end)
+            r.nodes_used += [obj.id, edge.parent]
+            r.edges_used.append(edge.id)
+            r.because = f"spatial edge {edge.id}: {obj.name} {edge.relation} {self.graph.objects[edge.parent].name} from {self._wall(edge.start)} to {self._wall(end)}"
+            self.trace.append(
+                f"support edges of {obj.name} -> {', '.join(str(e.id) for e in edges)}"
+            )
+            return
         found = self.state_spans() if a.focus is Focus.INTERVAL and a.relation is None else None
         if found is not None:
             obj, spans = found
@@ -1383,9 +1410,43 @@ class _Solver:
             return spans[a.nth - 1] if a.nth > 0 else spans[a.nth]
         return spans[0] if a.order == "first" else spans[-1]
 
+    def support_spans(self) -> tuple[ObjectNode, list[SpatialEdge]] | None:
+        """Return the object asked about and its support/containment edges with the place the
+        question names ("how long did the sweater hang on the drying rack?", "from when to when
+        was the bike on the stand?"), up to now; None when the question names no such place or
+        the graph holds no such edge."""
+        a = self.a
+        places = self.place_ids() - self.target_ids()
+        if not places or a.target is None or a.target.generic or a.relation is not None:
+            return None
+        for oid in sorted(self.target_ids()):
+            edges = sorted(
+                (
+                    e
+                    for e in self.graph.parent_edges(oid)
+                    if e.parent in places and e.relation in ("on", "in") and e.start <= self.now
+                ),
+                key=lambda e: (e.start, e.id),
+            )
+            if edges:
+                return self.graph.objects[oid], edges
+        return None
+
     def duration(self, r: _Result) -> None:
         a = self.a
         target = a.target
+        held = self.support_spans()
+        if held is not None:
+            obj, edges = held
+            total = sum((e.end if e.end is not None else self.now) - e.start for e in edges)
+            r.duration = total / NS_PER_S
+            r.nodes_used += [obj.id, *{e.parent for e in edges}]
+            r.edges_used += [e.id for e in edges]
+            r.because = f"{obj.name} rested there {_fmt_duration(r.duration)} by spatial edges {', '.join(str(e.id) for e in edges)}"
+            self.trace.append(
+                f"support edges of {obj.name} -> {', '.join(str(e.id) for e in edges)}"
+            )
+            return
         found = self.state_spans() if a.relation is None else None
         if found is not None:
             obj, spans = found
