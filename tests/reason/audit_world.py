@@ -20,7 +20,8 @@ API. They write this instead::
 
 A placement holds from its ``from`` until the next placement of the same object; it becomes a
 room inclusion edge, and, with ``on``, a support (``on``) or containment (``in``) edge to that
-object. Times are wall clock in the world's timezone. ``dump_world`` writes a graph in the same
+object. ``rests_on`` (``[{"from", "until", "on", "relation"}]``) gives support edges of their
+own, as a builder derives them. Times are wall clock in the world's timezone. ``dump_world`` writes a graph in the same
 form, so a simulated graph can be handed to an auditor as a file to read.
 """
 
@@ -82,6 +83,14 @@ def load_world(path: Path) -> tuple[EventGroundingGraph, dict[str, Any]]:
                 x, y, z = centres[room]
                 position = (x + 0.05 * (k % 10), y + 0.05 * (k // 10), z)
             obj.add_position(start, tuple(float(c) for c in position))  # type: ignore[arg-type]
+        for rest in spec.get("rests_on", []):
+            g.add_spatial_edge(
+                g.object_named(rest["on"]).id,
+                obj.id,
+                t(rest["from"]),
+                t(rest["until"]) if rest.get("until") else None,
+                relation=rest.get("relation", "on"),
+            )
         for sample in spec.get("positions", []):
             obj.add_position(t(sample["at"]), tuple(float(c) for c in sample["position"]))  # type: ignore[arg-type]
         for sample in spec.get("states", []):
@@ -137,6 +146,21 @@ def dump_world(graph: EventGroundingGraph, *, title: str, style: str) -> dict[st
                     {"at": wall(s.t), "position": xyz(s.position)} for s in obj.positions
                 ],
                 **(
+                    {
+                        "rests_on": [
+                            {
+                                "from": wall(e.start),
+                                "until": wall(e.end) if e.end is not None else None,
+                                "on": graph.objects[e.parent].name,
+                                "relation": e.relation,
+                            }
+                            for e in rests
+                        ]
+                    }
+                    if (rests := _rests(graph, obj.id))
+                    else {}
+                ),
+                **(
                     {"states": [{"at": wall(s.t), "state": s.state} for s in obj.states]}
                     if obj.states
                     else {}
@@ -169,6 +193,18 @@ def dump_world(graph: EventGroundingGraph, *, title: str, style: str) -> dict[st
         "objects": objects,
         "events": events,
     }
+
+
+def _rests(graph: EventGroundingGraph, oid: int) -> list[Any]:
+    """Return the support and containment edges of an object, oldest first."""
+    return sorted(
+        (
+            e
+            for e in graph.parent_edges(oid)
+            if e.parent in graph.objects and e.relation in ("on", "in")
+        ),
+        key=lambda e: e.start,
+    )
 
 
 # -- scoring ------------------------------------------------------------------------------------
