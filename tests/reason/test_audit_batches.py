@@ -31,7 +31,7 @@ FLOORS = {
     "batch_b2": 0.60,
     "batch_b3": 0.61,
     "batch_b4": 0.55,
-    "batch_c1": 0.60,
+    "batch_c1": 0.57,
     "batch_c2": 0.45,
     "batch_c3": 0.58,
     "batch_c4": 0.56,

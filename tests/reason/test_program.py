@@ -130,3 +130,19 @@ def test_the_planner_derives_i_q_from_the_program(office_graph: EventGroundingGr
     asked = engine.program(office_graph, "Is the red mug in the office?", now)
     assert "in_room='office'" in str(asked)
     assert planner.stage1("Is the red mug in the office?", office_graph, now)[1] is None
+
+
+def test_an_ordinal_inside_the_anchor_chooses_the_anchor_occasion(
+    office_graph: EventGroundingGraph,
+) -> None:
+    """ "right after making coffee for the second time": the second coffee is the anchor."""
+    program = _program(office_graph, "What did I do right after making coffee for the second time?")
+    node = program.root.events  # type: ignore[attr-defined]
+    assert isinstance(node, Relate) and node.anchors == "nth 2"
+    answer = Memory(office_graph).ask(
+        "What did I do right after making coffee for the second time?", now=NOW
+    )
+    first = Memory(office_graph).ask(
+        "What did I do right after making coffee for the first time?", now=NOW
+    )
+    assert answer.value != first.value

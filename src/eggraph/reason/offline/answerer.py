@@ -330,7 +330,16 @@ class _Solver:
             return self._between(events, anchors, node)
         if node.relation == "whenever":
             return self._whenever(events, anchors)
-        chosen = {"all": anchors, "first": anchors[:1], "last": anchors[-1:]}[node.anchors]
+        if node.anchors.startswith("nth "):
+            n = int(node.anchors.split()[1])
+            occasions = _occasions(anchors)
+            if abs(n) > len(occasions):
+                raise _UnanswerableError(
+                    f"the question refers to occasion {n} of the anchor, but {len(occasions)} were observed"
+                )
+            chosen = [occasions[n - 1 if n > 0 else n]]
+        else:
+            chosen = {"all": anchors, "first": anchors[:1], "last": anchors[-1:]}[node.anchors]
         anchor_set = {e.id for e in anchors}
         kept: dict[int, EventNode] = {}
         for anchor in chosen:

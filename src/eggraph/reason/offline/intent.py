@@ -410,6 +410,7 @@ class Analysis:
     anchor2: Clause | None = None  # "between <anchor> and <anchor2>"
     relation: str | None = None  # "before", "after", "during", "between"
     anchor_time: TimeExpr | None = None  # a time said inside the anchor clause, for it alone
+    anchor_nth: int | None = None  # "after making coffee for the second time": which anchor
     immediate: bool = False
     order: str | None = None  # "first", "last"
     nth: int | None = None  # an ordinal occasion: 2 = the second, -2 = the second to last
@@ -551,6 +552,8 @@ class Analyzer:
             immediate=immediate,
             anchor_time=anchor_time,
         )
+        if anchor_range is not None and analysis.anchor is not None:
+            analysis.anchor_nth = _ordinal_in([tokens[i].text for i in range(*anchor_range)])
         analysis.endpoint = (
             "end" if {"end", "finish", "stop", "ended", "finished", "stopped"} & words else "start"
         )
@@ -985,6 +988,17 @@ class Analyzer:
         ):
             # "what is the coffee machine doing now?": a thing's doing is its state
             a.focus = Focus.STATE
+
+
+def _ordinal_in(texts: list[str]) -> int | None:
+    """Return the ordinal a clause names ("the second time", "for the last time" → -1), if any."""
+    for pos, word in enumerate(texts):
+        if word in _ORDINALS and not (pos > 0 and texts[pos - 1].isdigit()):
+            n = _ORDINALS[word]
+            return -n if _FROM_END & set(texts[pos + 1 : pos + 3]) else n
+        if word in _ORDER_FIRST:
+            return 1
+    return None
 
 
 def _noun_like(text: str, tokens: list[Token], idx: list[int]) -> bool:

@@ -88,7 +88,7 @@ class Relate:
     events: Scan
     anchor: Scan
     immediate: bool = False
-    anchors: str = "last"  # which anchor occasions count: "all", "first", "last"
+    anchors: str = "last"  # which anchor occasions count: "all", "first", "last", "nth N"
     until: Scan | None = None  # "between <anchor> and <until>"
 
     def __str__(self) -> str:
@@ -182,6 +182,8 @@ def compile_program(a: Analysis, tz: str) -> Program:
             anchors = "pair"
         elif a.relation == "whenever":
             anchors = "all"
+        elif a.anchor_nth is not None:
+            anchors = f"nth {a.anchor_nth}"
         source = Relate(
             a.relation, main, _scan(a.anchor, a, tz, anchor=True), a.immediate, anchors, until
         )
