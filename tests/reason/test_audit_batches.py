@@ -27,6 +27,7 @@ FLOORS = {
     "batch_a2": 0.65,
     "batch_a3": 0.73,
     "batch_a4": 0.75,
+    "batch_a5": 0.74,
     "batch_b1": 0.40,
     "batch_b2": 0.60,
     "batch_b3": 0.61,
