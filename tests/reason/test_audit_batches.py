@@ -27,17 +27,17 @@ FLOORS = {
     "batch_a2": 0.65,
     "batch_a3": 0.73,
     "batch_a4": 0.75,
-    "batch_a5": 0.74,
+    "batch_a5": 0.79,
     "batch_b1": 0.40,
-    "batch_b2": 0.60,
+    "batch_b2": 0.62,
     "batch_b3": 0.61,
-    "batch_b4": 0.55,
+    "batch_b4": 0.57,
     "batch_c1": 0.57,
     "batch_c2": 0.45,
     "batch_c3": 0.58,
     "batch_c4": 0.56,
-    "batch_d1": 0.62,
-    "batch_d2": 0.57,
+    "batch_d1": 0.64,
+    "batch_d2": 0.59,
     "batch_d3": 0.68,
 }
 """Mean score over each batch's answerable questions, as reached (first contact is lower)."""
@@ -78,8 +78,8 @@ def test_confidence_separates_right_from_wrong(scored: dict[str, list[AuditRow]]
     right answers above wrong ones (AUROC) — far from the issue's 0.95 / 0.90, but held."""
     rows = [r for batch in scored.values() for r in batch]
     figures = calibration(rows)
-    assert figures["accuracy_at"] is not None and figures["accuracy_at"] >= 0.82
-    assert figures["auroc"] is not None and figures["auroc"] >= 0.77
+    assert figures["accuracy_at"] is not None and figures["accuracy_at"] >= 0.83
+    assert figures["auroc"] is not None and figures["auroc"] >= 0.78
 
 
 def test_an_unanswerable_question_is_right_only_when_the_answer_says_unsure() -> None:

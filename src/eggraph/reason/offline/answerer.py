@@ -860,6 +860,8 @@ class _Solver:
             r.boolean = not a.negated
             r.because = self._cite_changes(changes, r)
             return
+        if self.rests_where_asked(r):
+            return
         if a.missing:
             r.boolean = a.negated
             r.because = "nothing the robot observed is " + " or ".join(f"'{m}'" for m in a.missing)
@@ -945,6 +947,47 @@ class _Solver:
             # than seeing it
             r.confidence = min(r.confidence, _ABSENCE)
             r.because = self.why_no_events()
+
+    def rests_where_asked(self, r: _Result) -> bool:
+        """Answer "is the laptop (still) on the desk?" / "was the mug ever on the shelf?" from
+        support edges: at the question's moment, or at any time for "ever". False (not
+        answered) when the question names no place or the graph holds no support of the
+        object."""
+        a = self.a
+        places = self.place_ids() - self.target_ids()
+        if (
+            not places
+            or a.target is None
+            or a.target.generic
+            or a.anchor is not None
+            or any(not (c.alternatives[0][0] <= _BEING_SOMEWHERE) for c in a.main.concepts)
+        ):
+            return False
+        graph = self.graph
+        for oid in sorted(self.target_ids()):
+            edges = [
+                e
+                for e in graph.parent_edges(oid)
+                if e.parent in graph.objects and e.relation in ("on", "in") and e.start <= self.now
+            ]
+            if not edges:
+                continue
+            t = self.now if a.present and a.time.point is None else self.moment()
+            if a.time.ever:
+                hits = [e for e in edges if e.parent in places]
+            else:
+                hits = [e for e in edges if e.parent in places and e.valid_at(t)]
+            r.boolean = bool(hits) != a.negated
+            r.nodes_used += [oid, *sorted(places)]
+            r.edges_used += [e.id for e in (hits or edges)[-3:]]
+            where = ", ".join(graph.objects[p].name for p in sorted(places))
+            when = "at any time" if a.time.ever else f"at {self._wall(t)}"
+            r.because = f"{graph.objects[oid].name} {'was' if hits else 'was not'} on/in {where} {when} by its support edges"
+            self.trace.append(
+                f"support of {graph.objects[oid].name} {when} -> {'yes' if hits else 'no'}"
+            )
+            return True
+        return False
 
     def every_day(self, r: _Result) -> None:
         """Answer "did I ... every day?": each day the robot observed anything (in the window,

@@ -213,6 +213,7 @@ _ORDINALS: dict[str, int] = {
 }
 """Ordinals beyond first and last; "second to last" / "penultimate" count from the end."""
 _FROM_END = frozenset(["last", "final", "latest"])
+_SPAN_WORDS = frozenset(["to", "till", "until", "from"])
 _RANK_WORDS = frozenset(["longest", "shortest", "fewest", "least", "most"])
 """Superlatives read as a rank (``Analysis.rank``), never as an activity word."""
 _QUANTIFIERS = frozenset(["every", "each", "always", "daily", "both", "all", "single"])
@@ -910,8 +911,10 @@ class Analyzer:
         a.seen = bool(_SEEN_WORDS & words)
         for k, i in enumerate(idx):
             nxt = tokens[idx[k + 1]].text if k + 1 < len(idx) else ""
-            if nxt in ("which", "what", "and", ",") and tokens[i].text in ("on", "in"):
-                continue  # "a day on which", "what is it on, and ...": a preposition, not a state
+            if tokens[i].text in ("on", "in", "off") and (
+                nxt in ("which", "what", "and", ",") or nxt in _DETERMINERS or nxt in ARTICLES
+            ):
+                continue  # "a day on which", "on the desk": a preposition, not a state
             if tokens[i].text in STATE_WORDS and tokens[i].text not in ("working",):
                 a.state = tokens[i].text
         if re.search(r"\b(?:is|was)\s+there\s+(?:a|any|one)\s+day\b", a.question.lower()):
@@ -1618,8 +1621,10 @@ def _find_relation(
                 continue
             if any(used[j] for j in range(i, i + size)):
                 continue
-            if key == ("when",) and (first_wh is None or i == first_wh):
-                continue
+            if key == ("when",) and (
+                first_wh is None or i == first_wh or (i > 0 and tokens[i - 1].text in _SPAN_WORDS)
+            ):
+                continue  # "from when to when": the question's wh-phrase, not an anchor
             if key == ("since",) and focus is Focus.SINCE:
                 continue  # "how long since I made coffee": the occasion itself, not an anchor
             if i + size < n and tokens[i + size].text in _WH:
