@@ -39,6 +39,7 @@ FLOORS = {
     "batch_d1": 0.64,
     "batch_d2": 0.59,
     "batch_d3": 0.68,
+    "batch_d4": 0.73,
 }
 """Mean score over each batch's answerable questions, as reached (first contact is lower)."""
 
