@@ -92,6 +92,14 @@ class OfflineAnswerer:
                 trace=tuple(solver.trace),
             )
         result.confidence = min(result.confidence, solver.match_cap)
+        if (
+            modality is Modality.TEXT
+            and analysis.focus is Focus.OBJECT
+            and (analysis.target is None or analysis.target.generic)
+        ):
+            # "what was shown on the slides?", "which client?": object names are a guess at
+            # what a free-text question wants
+            result.confidence = min(result.confidence, _DESCRIBED)
         if analysis.focus is not read.focus:
             result.confidence *= _COERCED
         if _ASKS_WHO.match(question):
@@ -602,7 +610,8 @@ class _Solver:
             r.confidence = min(r.confidence, _DESCRIBED)
             r.because = "objects of the graph that match the description"
             return sorted(pool, key=lambda o: graph.objects[o].name)
-        if a.change is not None and not a.negated:
+        if a.change is not None and not a.negated and a.stranded is None:
+            # ("what did I cut the box open with?" asks for the tool, not what opened)
             changes = self.state_changes(targets or set(graph.objects))
             if changes:
                 r.because = self._cite_changes(changes, r)
