@@ -610,7 +610,7 @@ class _Solver:
             r.confidence = min(r.confidence, _DESCRIBED)
             r.because = "objects of the graph that match the description"
             return sorted(pool, key=lambda o: graph.objects[o].name)
-        if a.change is not None and not a.negated and a.stranded is None:
+        if a.change is not None and not a.negated and a.stranded in (None, "on", "off"):
             # ("what did I cut the box open with?" asks for the tool, not what opened)
             changes = self.state_changes(targets or set(graph.objects))
             if changes:
