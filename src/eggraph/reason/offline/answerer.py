@@ -33,8 +33,8 @@ from eggraph.reason.offline.lexicon import COLOURS, MATERIALS, PATTERNS
 from eggraph.reason.offline.program import Choose, Program, Relate, Scan, compile_program
 from eggraph.reason.offline.selection import (
     anchor_events,
+    asked_rooms,
     best_candidates,
-    best_rooms,
     clause_events,
     involves,
     role_objects,
@@ -595,7 +595,7 @@ class _Solver:
         )
         if not activity:
             if self.predicate_rooms:
-                rooms = best_rooms(a.main.rooms)
+                rooms = asked_rooms(a)
                 t = self.moment()
                 inside = {o for room in rooms for o in graph.objects_in_room_at(room, t)}
                 pool = inside & targets if targets else inside
@@ -898,7 +898,7 @@ class _Solver:
                 )
                 return
         if self.predicate_rooms and target is not None:
-            rooms = best_rooms(a.main.rooms)
+            rooms = asked_rooms(a)
             hits: list[int] = []
             for oid in best_candidates(target):
                 obj = graph.objects[oid]
@@ -1026,7 +1026,7 @@ class _Solver:
         a = self.a
         target = a.target if a.target is not None and not a.target.generic else None
         without = replace(a.main, mentions=[m for m in a.main.mentions if m is not target])
-        in_rooms = best_rooms(a.main.rooms) if a.main.rooms else set()
+        in_rooms = asked_rooms(a) if a.main.rooms else set()
         scores = clause_events(without, self.view, self.index, rooms=False, window=self.window())
         occasions = sorted(
             (self.graph.events[e] for e in scores if self.graph.events[e].start <= self.now),
@@ -1358,7 +1358,7 @@ class _Solver:
             return
         if self.predicate_rooms and target is not None:
             obj = self.one_object(r)
-            rooms = best_rooms(a.main.rooms)
+            rooms = asked_rooms(a)
             edges = sorted(
                 (e for e in self.graph.parent_edges(obj.id) if e.parent in rooms),
                 key=lambda e: e.start,
@@ -1525,7 +1525,7 @@ class _Solver:
             return
         if self.predicate_rooms and target is not None:
             obj = self.one_object(r)
-            rooms = best_rooms(a.main.rooms)
+            rooms = asked_rooms(a)
             lo = a.time.start
             hi = min(a.time.end, self.now) if a.time.end is not None else self.now
             total = 0

@@ -23,7 +23,11 @@ def room_is_predicate(a: Analysis) -> bool:
     """
     main = a.main
     motion_only = all(c.alternatives[0][0] <= MOTION for c in main.concepts)
-    if not main.rooms or not motion_only or a.anchor is not None:
+    if not asked_rooms(a) - set().union(*(m.rooms for m in main.mentions)) or (
+        not motion_only or a.anchor is not None
+    ):
+        # "did I use the kitchen scale?", "was the garden hose in the garage?": a room that
+        # names an object is no predicate
         return False
     if (main.concepts or main.light) and (a.target is None or a.target.generic):
         return False
@@ -73,6 +77,14 @@ def constraint_rooms(a: Analysis) -> set[int]:
     if room_is_predicate(a) or not a.main.rooms:
         return set()
     return best_rooms(a.main.rooms)
+
+
+def asked_rooms(a: Analysis) -> set[int]:
+    """Return the best-named rooms of the main clause other than those naming an object ("the
+    garden hose"): the rooms a containment question asks about."""
+    modifiers = set().union(*(m.rooms for m in a.main.mentions))
+    rest = {r: w for r, w in a.main.rooms.items() if r not in modifiers}
+    return best_rooms(rest or a.main.rooms)
 
 
 def best_rooms(rooms: dict[int, float]) -> set[int]:
