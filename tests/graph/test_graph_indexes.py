@@ -160,3 +160,27 @@ def test_add_records_checks_like_add_and_leaves_the_graph_unchanged_on_failure()
         with pytest.raises(GraphError, match=re.escape(message)):
             empty.add_records(**records)
         assert not empty.rooms and not empty.objects and not empty.events
+
+
+def test_closing_an_edge_finds_it_without_comparing_edges(monkeypatch: pytest.MonkeyPatch) -> None:
+    # A room that held thousands of objects: closing one of its edges must not search its list
+    # by equality (that made a year's build quadratic).
+    from eggraph.graph import SpatialEdge
+
+    graph = EventGroundingGraph()
+    kitchen, office = graph.add_room("kitchen"), graph.add_room("office")
+    mugs = [graph.add_object(f"mug_{i}", "mug") for i in range(2000)]
+    edges = [graph.add_spatial_edge(kitchen.id, m.id, i * S) for i, m in enumerate(mugs)]
+
+    def no_equality(self: SpatialEdge, other: object) -> bool:
+        raise AssertionError("spatial edges compared by equality")
+
+    monkeypatch.setattr(SpatialEdge, "__eq__", no_equality)
+    closed = graph.close_spatial_edge(edges[3].id, 5000 * S)
+    graph.add_spatial_edge(office.id, mugs[3].id, 5000 * S)
+    assert graph.children_edges(kitchen.id)[3] is closed
+    assert graph.parent_edges(mugs[3].id)[0] is closed
+    assert graph.room_of_object_at(mugs[3].id, 6000 * S) == office.id
+    assert graph.room_of_object_at(mugs[3].id, 100 * S) == kitchen.id
+    again = graph.close_spatial_edge(edges[3].id, 4000 * S)  # a second close: found by identity
+    assert graph.children_edges(kitchen.id)[3] is again

@@ -138,6 +138,7 @@ class EventGroundingGraph:
         self._edges_of_node: dict[int, list[EventEdge]] = {}
         self._children: dict[int, list[SpatialEdge]] = {}
         self._parents: dict[int, list[SpatialEdge]] = {}
+        self._open_slots: dict[int, tuple[int, int]] = {}
         self._next_node_id = 0
         self._next_edge_id = 0
 
@@ -425,11 +426,20 @@ class EventGroundingGraph:
 
     def _store_spatial_edge(self, edge: SpatialEdge) -> None:
         self.spatial_edges[edge.id] = edge
-        self._children.setdefault(edge.parent, []).append(edge)
-        self._parents.setdefault(edge.child, []).append(edge)
+        children = self._children.setdefault(edge.parent, [])
+        parents = self._parents.setdefault(edge.child, [])
+        if edge.end is None:
+            self._open_slots[edge.id] = (len(children), len(parents))
+        children.append(edge)
+        parents.append(edge)
 
     def close_spatial_edge(self, edge_id: int, end: int) -> SpatialEdge:
-        """End an open spatial edge at ``end`` (ns), e.g. when the object is seen elsewhere."""
+        """End an open spatial edge at ``end`` (ns), e.g. when the object is seen elsewhere.
+
+        O(1): the places of every open edge in its parent's and its child's lists are kept
+        (``_open_slots``, one entry per open edge — about one per object), because searching a
+        room's list of every object it ever held made a year's build quadratic.
+        """
         old = self.spatial_edges[edge_id]
         if end < old.start:
             raise GraphError(
@@ -437,9 +447,12 @@ class EventGroundingGraph:
             )
         new = SpatialEdge(old.id, old.parent, old.child, old.start, end, old.relation)
         self.spatial_edges[edge_id] = new
-        for index, key in ((self._children, old.parent), (self._parents, old.child)):
-            edges = index[key]
-            edges[edges.index(old)] = new
+        slots = self._open_slots.pop(edge_id, None)
+        children, parents = self._children[old.parent], self._parents[old.child]
+        if slots is None:  # closing an edge again: rare, so a scan (by identity, not equality)
+            slots = (_slot(children, old), _slot(parents, old))
+        children[slots[0]] = new
+        parents[slots[1]] = new
         return new
 
     # -- lookup ----------------------------------------------------------------------------
@@ -598,6 +611,14 @@ def _mean_camera_position(poses: Sequence[ObservationPose]) -> Vec3:
         sum(p.camera.position[1] for p in poses) / n,
         sum(p.camera.position[2] for p in poses) / n,
     )
+
+
+def _slot(edges: list[SpatialEdge], edge: SpatialEdge) -> int:
+    """Return the index of ``edge`` itself in ``edges``, searching from the newest."""
+    for i in range(len(edges) - 1, -1, -1):
+        if edges[i] is edge:
+            return i
+    raise GraphError(f"spatial edge {edge.id} is not indexed", field="edge_id")
 
 
 _start = attrgetter("start")

@@ -40,7 +40,14 @@ from rich.console import Console
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
 
 from eggraph.errors import DatasetError, EggError, LookupFailed
-from eggraph.graph import EventGroundingGraph, ObjectNode, PositionSample, RoomNode, Vec3
+from eggraph.graph import (
+    EventGroundingGraph,
+    ObjectNode,
+    PositionSample,
+    RoomNode,
+    SpatialEdge,
+    Vec3,
+)
 from eggraph.ingest.layout import CAMERA_FILE, FrameOdometry, discover, parse_odometry
 from eggraph.ingest.observe import EventObservation, Sighting, observe_event
 from eggraph.ingest.records import RECORDS_FILE, read_records
@@ -302,6 +309,7 @@ class _Assembler:
         self.touched: set[int] = set()
         self.room_poses: dict[int, list[Vec3]] = {}
         self.placements: dict[int, _Placement] = {}
+        self.room_edges: dict[int, SpatialEdge | None] = {}
 
     def add(self, obs: EventObservation) -> None:
         """Add one measured event: objects, positions, room, event node and edges."""
@@ -424,11 +432,22 @@ class _Assembler:
             self.placements[obj.id] = found
         return self.placements[obj.id]
 
+    def _current_room_edge(self, obj: ObjectNode) -> SpatialEdge | None:
+        """Return the object's latest-starting room edge: found once per build, then kept.
+
+        Looking it up among every room edge the object ever had, at every sighting, made a
+        year's build quadratic in the object's room changes.
+        """
+        if obj.id not in self.room_edges:
+            edges = [e for e in self.graph.parent_edges(obj.id) if e.parent in self.graph.rooms]
+            self.room_edges[obj.id] = max(edges, key=lambda e: e.start, default=None)
+        return self.room_edges[obj.id]
+
     def _include(self, obj: ObjectNode, room: RoomNode, t: int, key: str) -> None:
         """Keep e^S(room, obj): open it when the object is seen in a new room, close the old."""
-        edges = [e for e in self.graph.parent_edges(obj.id) if e.parent in self.graph.rooms]
-        current = max(edges, key=lambda e: e.start, default=None)
+        current = self._current_room_edge(obj)
         if current is not None and t < current.start:
+            edges = self.graph.parent_edges(obj.id)
             if not any(e.parent == room.id and e.valid_at(t) for e in edges):
                 self.report.warnings.append(
                     f"{key}: {obj.name} seen in {room.name} before its latest room change; "
@@ -439,7 +458,7 @@ class _Assembler:
             if current.parent == room.id:
                 return
             self.graph.close_spatial_edge(current.id, t)
-        self.graph.add_spatial_edge(room.id, obj.id, t)
+        self.room_edges[obj.id] = self.graph.add_spatial_edge(room.id, obj.id, t)
 
     def finish(self) -> None:
         """Place rooms at their mean observation position; caption new objects; store re-id state."""
