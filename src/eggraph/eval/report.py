@@ -32,7 +32,7 @@ from rich.table import Table
 
 from eggraph.errors import EggError, LookupFailed
 from eggraph.eval.metrics import METRICS, Scored, ScoredRow, as_ns, summarize
-from eggraph.formats.io import write_atomic
+from eggraph.fileio import write_atomic
 from eggraph.graph import EventGroundingGraph, View
 
 if TYPE_CHECKING:

@@ -12,7 +12,8 @@ from pathlib import Path
 from typing import Any
 
 from eggraph.errors import FormatError
-from eggraph.formats.io import read_json, write_atomic
+from eggraph.fileio import write_atomic
+from eggraph.formats.io import read_json
 from eggraph.formats.native import dumps_native, is_native, native_to_graph
 from eggraph.formats.reference import graph_to_reference, is_reference, reference_to_graph
 from eggraph.graph import EventGroundingGraph

@@ -12,10 +12,10 @@ from __future__ import annotations
 
 import hashlib
 import json
-import os
-import tempfile
 from pathlib import Path
 from typing import Any
+
+from eggraph.fileio import write_atomic
 
 
 def request_key(endpoint: str, body: dict[str, Any]) -> str:
@@ -50,16 +50,8 @@ class ResponseCache:
     def put(self, key: str, body: dict[str, Any], response: dict[str, Any]) -> None:
         """Store ``response`` (with the request ``body`` it answers) under ``key``, atomically."""
         path = self._path(key)
-        path.parent.mkdir(parents=True, exist_ok=True)
         text = json.dumps({"request": body, "response": response}, ensure_ascii=False)
-        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=".tmp-", suffix=".json")
-        try:
-            with os.fdopen(fd, "w", encoding="utf-8") as handle:
-                handle.write(text)
-            Path(tmp).replace(path)
-        except BaseException:
-            Path(tmp).unlink(missing_ok=True)
-            raise
+        write_atomic(path, text)
 
     def __len__(self) -> int:
         return sum(1 for _ in self.directory.glob("??/*.json")) if self.directory.exists() else 0
