@@ -42,3 +42,7 @@ class DatasetError(EggError):
 
 class ReasonerError(EggError):
     """A planner or answerer that cannot work (bad configuration, unreachable model)."""
+
+
+class StoreError(EggError):
+    """A memory store that cannot be opened, is of a newer schema, or refused a write."""

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import json
-from pathlib import Path
 
 import typer
 
@@ -13,7 +12,9 @@ def register(app: typer.Typer) -> None:
 
     @app.command("ask")
     def ask_command(
-        graph_file: Path = typer.Argument(..., help="Graph file (native or reference JSON)."),
+        graph_file: str = typer.Argument(
+            ..., help="Graph file (native or reference JSON) or store (SQLite file, URL)."
+        ),
         question: str = typer.Argument(..., help="The question, in quotes."),
         modality: str | None = typer.Option(
             None,
@@ -38,13 +39,12 @@ def register(app: typer.Typer) -> None:
         as_json: bool = typer.Option(False, "--json", help="Print the whole answer as JSON."),
     ) -> None:
         """Answer QUESTION from GRAPH_FILE: the value, then its explanation and evidence ids."""
-        from eggraph.cli.common import configure_llm, fail_on_egg_error
-        from eggraph.formats import load
+        from eggraph.cli.common import configure_llm, fail_on_egg_error, load_graph
         from eggraph.reason.base import Modality
         from eggraph.reason.memory import Memory
 
         with fail_on_egg_error():
-            graph = load(graph_file, timezone=timezone)
+            graph = load_graph(graph_file, timezone=timezone)
             wanted = Modality.parse(modality) if modality is not None else None
             if now is not None:
                 from eggraph.clock import parse_wall

@@ -19,8 +19,22 @@ def register(app: typer.Typer) -> None:
         dataset: Path = typer.Argument(
             ..., help="Dataset folder (batch_<n>/ event YAMLs, odometry, frames)."
         ),
-        output: Path = typer.Option(
-            ..., "--output", "-o", help="Graph file to write (atomically)."
+        output: Path | None = typer.Option(
+            None, "--output", "-o", help="Graph file to write (atomically)."
+        ),
+        store: str | None = typer.Option(
+            None,
+            "--store",
+            help="Append to a memory store instead: a SQLite file (made if new) or a "
+            "postgresql:// URL; what it already holds is skipped.",
+        ),
+        robot: str = typer.Option(
+            "robot", "--robot", help="With --store: the robot id of the events (a fleet's)."
+        ),
+        dataset_name: str | None = typer.Option(
+            None,
+            "--dataset-name",
+            help="With --store: the dataset name of the events' sources (default: the folder's).",
         ),
         camera: Path | None = typer.Option(
             None, "--camera", help="Camera intrinsics YAML (default: DATASET/camera.yaml)."
@@ -73,6 +87,14 @@ def register(app: typer.Typer) -> None:
             configure_llm(
                 "offline", model=model, base_url=base_url, no_cache=no_cache, captioner=captioner
             )
+            if (output is None) == (store is None):
+                raise DatasetError("give exactly one of --output and --store", field="--output")
+            if store is not None:
+                _build_into_store(
+                    dataset, store, robot, dataset_name, reid, captioner, camera, progress, workers
+                )
+                return
+            assert output is not None
             graph = load(output) if append and output.exists() else None
             report = build_graph(
                 dataset,
@@ -108,3 +130,27 @@ def register(app: typer.Typer) -> None:
                 f"re-id pairwise precision {score.precision:.3f}, recall {score.recall:.3f}, "
                 f"F1 {score.f1:.3f}"
             )
+
+
+def _build_into_store(
+    dataset: Path,
+    location: str,
+    robot: str,
+    name: str | None,
+    reid: str,
+    captioner: str,
+    camera: Path | None,
+    progress: bool,
+    workers: int | None,
+) -> None:
+    """Append the dataset's new events to the store, a batch per transaction, and summarize."""
+    from eggraph.store import open_memory
+
+    with open_memory(location, robot=robot, reid=reid, captioner=captioner) as memory:
+        report = memory.ingest_dataset(
+            dataset, name=name, camera=camera, progress=progress, workers=workers
+        )
+        for skipped in report.skipped:
+            print(f"egg: skipped {skipped.item}: {skipped.reason}", file=sys.stderr)
+        Console().print(report.summary())
+        typer.echo(f"stored in {memory.store.location}")

@@ -5,10 +5,14 @@ from __future__ import annotations
 import sys
 from collections.abc import Iterator
 from contextlib import contextmanager
+from typing import TYPE_CHECKING
 
 import typer
 
 from eggraph.errors import EggError
+
+if TYPE_CHECKING:
+    from eggraph.graph import EventGroundingGraph
 
 
 @contextmanager
@@ -51,3 +55,36 @@ def _unregistered(captioner: str) -> bool:
     from eggraph.perception.captioning import captioner_names
 
     return captioner not in captioner_names()
+
+
+SQLITE_HEADER = b"SQLite format 3\x00"
+
+
+def is_store(location: str) -> bool:
+    """Return whether ``location`` is a memory store (a PostgreSQL URL or a SQLite file)."""
+    from pathlib import Path
+
+    from eggraph.store import is_url
+
+    if is_url(location):
+        return True
+    try:
+        with Path(location).open("rb") as handle:
+            return handle.read(16) == SQLITE_HEADER
+    except OSError:
+        return False
+
+
+def load_graph(location: str, *, timezone: str = "UTC") -> EventGroundingGraph:
+    """Return the graph of a graph file (native or reference JSON) or of a store.
+
+    Locations are text, not paths: a ``postgresql://`` URL would lose a slash as a ``Path``.
+    """
+    if is_store(location):
+        from eggraph.store import Store
+
+        with Store.open(location, create=False) as store:
+            return store.load()
+    from eggraph.formats import load
+
+    return load(location, timezone=timezone)

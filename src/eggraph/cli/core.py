@@ -12,7 +12,7 @@ from rich.table import Table
 
 from eggraph.clock import format_wall, parse_wall
 from eggraph.errors import EggError
-from eggraph.formats import load, save
+from eggraph.formats import save
 from eggraph.graph import EventGroundingGraph, View
 from eggraph.prune import (
     Selection,
@@ -66,21 +66,24 @@ def _room_ids(graph: EventGroundingGraph, text: str) -> frozenset[int]:
 
 
 def register(app: typer.Typer) -> None:
-    """Add ``info``, ``prune`` and ``convert`` to the ``egg`` app."""
+    """Add ``info``, ``prune``, ``convert`` and ``export`` to the ``egg`` app."""
+    register_export(app)
 
     @app.command()
     def info(
-        graph_file: Path = typer.Argument(..., help="Graph file (native or reference JSON)."),
+        graph_file: str = typer.Argument(
+            ..., help="Graph file (native or reference JSON) or store (SQLite file, URL)."
+        ),
         timezone: str = typer.Option(
             "UTC", help="Timezone of a reference file's wall-clock times."
         ),
         as_json: bool = typer.Option(False, "--json", help="Print JSON."),
     ) -> None:
         """Print counts, time span, rooms and timezone of a graph."""
-        from eggraph.cli.common import fail_on_egg_error
+        from eggraph.cli.common import fail_on_egg_error, load_graph
 
         with fail_on_egg_error():
-            graph = load(graph_file, timezone=timezone)
+            graph = load_graph(graph_file, timezone=timezone)
         span = graph.time_span()
         facts: dict[str, Any] = {
             "timezone": graph.timezone,
@@ -103,7 +106,7 @@ def register(app: typer.Typer) -> None:
     @app.command()
     def prune(
         ctx: typer.Context,
-        graph_file: Path = typer.Argument(..., help="Graph file."),
+        graph_file: str = typer.Argument(..., help="Graph file or store (SQLite file, URL)."),
         time: str | None = typer.Option(
             None, "--time", help="START..END, 'YYYY-MM-DD HH:MM:SS' in the scene timezone."
         ),
@@ -126,7 +129,7 @@ def register(app: typer.Typer) -> None:
         as_json: bool = typer.Option(False, "--json", help="Print the kept ids as JSON."),
     ) -> None:
         """Apply the pruning operators in the order given (or the staged strategy) and print what stays."""
-        from eggraph.cli.common import fail_on_egg_error
+        from eggraph.cli.common import fail_on_egg_error, load_graph
 
         given = [k for k in ctx.params if k in PRUNE_STEPS]
         values = {
@@ -137,7 +140,7 @@ def register(app: typer.Typer) -> None:
             "history": history,
         }
         with fail_on_egg_error():
-            graph = load(graph_file, timezone=timezone)
+            graph = load_graph(graph_file, timezone=timezone)
             tz = graph.timezone
             if staged:
                 if history is not None:
@@ -167,7 +170,7 @@ def register(app: typer.Typer) -> None:
 
     @app.command()
     def convert(
-        source: Path = typer.Argument(..., help="Input graph file."),
+        source: str = typer.Argument(..., help="Input graph file or store."),
         target: Path = typer.Argument(..., help="Output graph file."),
         to: str = typer.Option("native", "--to", help="native | reference"),
         timezone: str = typer.Option(
@@ -175,12 +178,35 @@ def register(app: typer.Typer) -> None:
         ),
     ) -> None:
         """Convert a graph between the native and the reference JSON formats."""
-        from eggraph.cli.common import fail_on_egg_error
+        from eggraph.cli.common import fail_on_egg_error, load_graph
 
         with fail_on_egg_error():
-            graph = load(source, timezone=timezone)
+            graph = load_graph(source, timezone=timezone)
             save(graph, target, format=to)
         typer.echo(f"wrote {target} ({to}): {graph!r}")
+
+
+def register_export(app: typer.Typer) -> None:
+    """Add ``export`` to the ``egg`` app."""
+
+    @app.command()
+    def export(
+        store: str = typer.Argument(..., help="Store: a SQLite file or a postgresql:// URL."),
+        output: Path = typer.Option(..., "--output", "-o", help="Graph file to write."),
+        format: str = typer.Option("native", "--format", help="native or reference."),
+    ) -> None:
+        """Write a store's graph to a graph file (lossless in the native format)."""
+        from eggraph.cli.common import fail_on_egg_error
+        from eggraph.errors import StoreError
+        from eggraph.store import Store
+
+        with fail_on_egg_error():
+            if not store.startswith(("postgres://", "postgresql://")) and not Path(store).exists():
+                raise StoreError("no such store", file=store)
+            with Store.open(store, create=False) as opened:
+                graph = opened.load()
+            save(graph, output, format=format)
+        typer.echo(f"wrote {output}")
 
 
 def _apply(graph: EventGroundingGraph, view: View, step: str, value: str) -> View:

@@ -21,8 +21,11 @@ def register(app: typer.Typer) -> None:
 
     @app.command("eval")
     def eval_command(
-        source: Path = typer.Argument(
-            ..., help="A graph file (native or reference JSON) or a dataset folder to build."
+        source_text: str = typer.Argument(
+            ...,
+            metavar="SOURCE",
+            help="A graph file (native or reference JSON), a store (SQLite file or URL) or a "
+            "dataset folder to build.",
         ),
         qa: Path | None = typer.Option(
             None,
@@ -66,9 +69,10 @@ def register(app: typer.Typer) -> None:
         console = Console()
         with fail_on_egg_error():
             configure_llm(reasoner, model=model, base_url=base_url, no_cache=no_cache, judge=judge)
+            source = Path(source_text)
             qa_file = qa if qa is not None else _default_qa(source)
             records = load_qa(qa_file)
-            graph = _graph_of(source, timezone)
+            graph = _graph_of(source_text, timezone)
             asked_at = coerce_time(now, graph.timezone, field="--now") if now else None
             evaluate_and_report(
                 graph,
@@ -157,16 +161,16 @@ def _truth_of(source: Path, qa_file: Path) -> Path | None:
     return None
 
 
-def _graph_of(source: Path, timezone: str) -> EventGroundingGraph:
-    """Load a graph file, or build the graph of a dataset folder (``eggraph.ingest``)."""
+def _graph_of(location: str, timezone: str) -> EventGroundingGraph:
+    """Load a graph file or store, or build the graph of a dataset folder (``eggraph.ingest``)."""
+    from eggraph.cli.common import is_store, load_graph
     from eggraph.errors import EggError
 
+    source = Path(location)
     if source.is_dir():
         from eggraph.ingest.builder import build_graph
 
         return build_graph(source).graph
-    if source.is_file():
-        from eggraph.formats import load
-
-        return load(source, timezone=timezone)
+    if source.is_file() or is_store(location):
+        return load_graph(location, timezone=timezone)
     raise EggError("no such graph file or dataset folder", file=source)

@@ -2,6 +2,7 @@
 
 from eggraph.graph.graph import EventGroundingGraph, Node
 from eggraph.graph.model import (
+    ROBOT,
     EventEdge,
     EventNode,
     ObjectNode,
@@ -16,6 +17,7 @@ from eggraph.graph.model import (
 from eggraph.graph.view import View
 
 __all__ = [
+    "ROBOT",
     "EventEdge",
     "EventGroundingGraph",
     "EventNode",

@@ -26,6 +26,9 @@ from bisect import bisect_right, insort
 from dataclasses import dataclass, field
 from typing import Any
 
+ROBOT = "robot"
+"""``EventNode.attributes`` key of the id of the robot that observed the event (a fleet's)."""
+
 Vec3 = tuple[float, float, float]
 Quat = tuple[float, float, float, float]
 

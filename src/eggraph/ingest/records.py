@@ -12,8 +12,9 @@ from __future__ import annotations
 
 import hashlib
 import json
-from collections.abc import Container
+from collections.abc import Container, Mapping
 from pathlib import Path
+from typing import Any
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
@@ -92,6 +93,20 @@ def read_records(
                 )
             )
     return observations, bad, already
+
+
+def parse_record(record: str | Mapping[str, Any]) -> EventObservation:
+    """Return the observation of one record: a line of ``observations.jsonl`` or its object.
+
+    The digest is that of the line (an object is written as the canonical line the simulator
+    writes: sorted keys, compact), so a record observed online and the same line read from a
+    file are one source. A bad record raises ``DatasetError`` naming the key.
+    """
+    if isinstance(record, str):
+        line = record.strip()
+    else:
+        line = json.dumps(record, sort_keys=True, separators=(",", ":"), ensure_ascii=False)
+    return _observation(line, hashlib.sha256(line.encode("utf-8")).hexdigest()[:16])
 
 
 def _observation(line: str, digest: str) -> EventObservation:

@@ -13,7 +13,9 @@ from __future__ import annotations
 import logging
 from collections.abc import Callable
 from datetime import datetime
+from pathlib import Path
 from time import time_ns
+from typing import TYPE_CHECKING, Any
 
 from eggraph.clock import coerce_time
 from eggraph.errors import EggError
@@ -21,6 +23,9 @@ from eggraph.graph import EventGroundingGraph
 from eggraph.prune import Planner, StagedOptions, StagedResult, plan_and_prune
 from eggraph.reason.base import Answer, Answerer, Modality
 from eggraph.reason.registry import REASONERS, Reasoner, get_reasoner, register_reasoner
+
+if TYPE_CHECKING:
+    from eggraph.store.memory import StoredMemory
 
 log = logging.getLogger(__name__)
 
@@ -60,6 +65,17 @@ class Memory:
         self.options = options
         self.last_result: StagedResult | None = None
         self._last_seen: tuple[tuple[int, int, int], int | None] | None = None
+
+    @classmethod
+    def open(cls, location: str | Path, **kwargs: Any) -> StoredMemory:
+        """Return the memory kept in a store: a SQLite file (made if new) or a PostgreSQL URL.
+
+        The memory grows with ``observe``/``observe_many`` while it answers (``eggraph.store``,
+        imported only here: a memory over a graph file needs no database).
+        """
+        from eggraph.store.memory import open_memory
+
+        return open_memory(location, **kwargs)
 
     def now_of(self, now: int | str | datetime | None) -> int:
         """Return ``now`` in ns: as given, or the graph's last observation, or the clock."""

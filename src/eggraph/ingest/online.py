@@ -1,0 +1,106 @@
+"""Ingesting into a live graph: measured events in, new event nodes out, a batch at a time.
+
+``build_graph`` folds a whole dataset into a graph once; a memory that keeps growing while it
+answers needs the same fold one event or one batch at a time, with the events' sources known so
+that a store can refuse what it already holds. ``Ingestor`` is that fold (the builder's
+assembler, §V-A, run per batch and finished per batch: rooms move to the mean of every pose
+seen so far, new objects get their captions); ``dataset_observations`` reads what a dataset
+holds that a store does not, measuring only those events.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping, Sequence
+from itertools import islice
+from pathlib import Path
+
+from eggraph.errors import DatasetError
+from eggraph.graph import ROBOT, EventGroundingGraph, EventNode
+from eggraph.ingest.builder import (
+    _Assembler,
+    _camera,
+    _observe_all,
+    _pending,
+    _relative,
+)
+from eggraph.ingest.layout import Layout, discover
+from eggraph.ingest.observe import EventObservation
+from eggraph.ingest.records import RECORDS_FILE, read_records
+from eggraph.ingest.report import BuildReport, Skipped
+from eggraph.perception.captioning import Captioners, get_captioners
+from eggraph.perception.reid import ReIdentifier, get_reid
+
+
+class Ingestor:
+    """Folds batches of measured events into ``graph``, marking each event with its robot."""
+
+    def __init__(
+        self,
+        graph: EventGroundingGraph,
+        *,
+        reid: str | ReIdentifier = "name",
+        captioner: str | Captioners = "offline",
+        captions: Mapping[str, str] | None = None,
+    ) -> None:
+        self.graph = graph
+        self.reid_name = reid if isinstance(reid, str) else type(reid).__name__
+        self.identifier = get_reid(reid) if isinstance(reid, str) else reid
+        self.captioners = get_captioners(captioner) if isinstance(captioner, str) else captioner
+        self.captions = dict(captions or {})
+
+    def add(
+        self, observations: Sequence[EventObservation], robot: str, report: BuildReport
+    ) -> list[tuple[EventObservation, EventNode]]:
+        """Add ``observations`` in time order; return each with its event node, in that order."""
+        assembler = _Assembler(self.graph, self.identifier, self.captioners, self.captions, report)
+        added: list[tuple[EventObservation, EventNode]] = []
+        for observation in sorted(observations, key=lambda o: (o.start, o.key)):
+            assembler.add(observation)
+            event = next(reversed(self.graph.events.values()))
+            event.attributes[ROBOT] = robot
+            added.append((observation, event))
+        assembler.finish()
+        return added
+
+
+def dataset_observations(
+    dataset: Path,
+    report: BuildReport,
+    *,
+    known: Callable[[str], bool],
+    camera: Path | None = None,
+    progress: bool = True,
+    workers: int | None = None,
+) -> tuple[list[EventObservation], Layout]:
+    """Return the dataset's events whose key is not ``known`` (time-sorted), and its layout.
+
+    EGG-layout events are measured only when new; records are parsed and filtered. Skipped
+    events and the count already known go into ``report``.
+    """
+    layout = discover(dataset)
+    records = dataset / RECORDS_FILE
+    if not layout.batches and not records.is_file():
+        raise DatasetError(
+            f"no batch_<n>/ folders with event YAMLs and no {RECORDS_FILE} in the dataset",
+            file=dataset,
+        )
+    if layout.batches:
+        intrinsics = _camera(camera, dataset)
+        paths = _pending(layout.batches, {}, report)
+        fresh = [p for p in paths if not known(_relative(p, dataset))]
+        report.events_already += len(paths) - len(fresh)
+        observations = _observe_all(fresh, dataset, intrinsics, report, progress, workers)
+    else:
+        observations, bad, _ = read_records(records, ())
+        report.skipped.extend(Skipped(item, reason) for item, reason in bad)
+        total = len(observations)
+        observations = [o for o in observations if not known(o.key)]
+        report.events_already += total - len(observations)
+    observations.sort(key=lambda o: (o.start, o.key))
+    return observations, layout
+
+
+def batches(items: Sequence[EventObservation], size: int) -> list[list[EventObservation]]:
+    """Return ``items`` cut into consecutive batches of at most ``size``."""
+    it = iter(items)
+    return list(iter(lambda: list(islice(it, size)), []))
