@@ -12,8 +12,9 @@ without a journal and without scanning the graph:
 - an object's histories change only in a suffix (appends, an out-of-order insert, the builder's
   fusion of views of an unmoved object), found by comparing, from the end, the samples with the
   ones last written (the same sample objects, compared by identity): O(changed);
-- rooms and objects whose attributes may have changed are the new ones and those that new
-  events involve.
+- rooms and objects whose attributes may have changed are the new ones, those that new
+  events involve and those whose histories changed (an object's attributes changed by hand,
+  with nothing else, are not noticed).
 
 A fleet shares one PostgreSQL store: appends take turns (``transaction`` holds the store's
 lock), and a writer first catches up with what the others appended (``catch_up``: the rows whose
@@ -71,6 +72,7 @@ class Store:
         self.revision = 0
         self._graph: EventGroundingGraph | None = None
         self._counts = (0, 0, 0, 0)  # rooms, objects, events, spatial edges written
+        self._edge_count = 0  # event edges written
         self._open: set[int] = set()
         self._positions: dict[int, list[PositionSample]] = {}
         self._states: dict[int, list[StateSample]] = {}
@@ -156,6 +158,20 @@ class Store:
         self.revision = -1
         self._read_newer(graph, -1)
         return graph
+
+    def put(self, graph: EventGroundingGraph) -> None:
+        """Write a whole graph into this empty store, in one transaction, and track it."""
+        with self.engine.transaction():
+            if self.count("events") or self.count("objects") or self.count("rooms"):
+                raise StoreError("the store is not empty; open it and append", file=self.location)
+            self._graph = graph
+            self._counts, self._edge_count = (0, 0, 0, 0), 0
+            self._open.clear()
+            self._positions.clear()
+            self._states.clear()
+            self._meta = ""
+            self.revision = self._db_revision()
+            self.write()
 
     def catch_up(self) -> int:
         """Read into the tracked graph what other writers appended; return how many events."""
@@ -274,6 +290,7 @@ class Store:
             len(graph.events),
             len(graph.spatial_edges),
         )
+        self._edge_count = len(graph.event_edges)
 
     def _tracked(self) -> EventGroundingGraph:
         if self._graph is None:
@@ -378,6 +395,12 @@ class Store:
         touched = {o.id for o in objects}
         for event in events:
             touched.update(e.node for e in event._edges if e.kind == "role")
+        touched.update(
+            o.id
+            for o in graph.objects.values()
+            if _moved(o.positions, self._positions.get(o.id))
+            or _moved(o.states, self._states.get(o.id))
+        )
         db.executemany(
             "INSERT INTO objects (id, name, object_class, caption, attributes, rev) "
             "VALUES (?, ?, ?, ?, ?, ?) ON CONFLICT (id) DO UPDATE SET "
@@ -422,9 +445,17 @@ class Store:
             "VALUES (?, ?, ?, ?, ?, ?, ?)",
             [(e.id, e.parent, e.child, e.start, e.end, e.relation, rev) for e in spatial],
         )
+        new_edges = [d for e in events for d in e._edges]
+        if self._edge_count + len(new_edges) != len(graph.event_edges):
+            # Edges added to events written before (rare): find them by what the store lacks.
+            stored = {r[0] for r in db.query("SELECT id FROM event_edges")}
+            new_ids = {d.id for d in new_edges}
+            new_edges += [
+                d for d in graph.event_edges.values() if d.id not in stored and d.id not in new_ids
+            ]
         db.executemany(
             "INSERT INTO event_edges (id, event, node, role, kind) VALUES (?, ?, ?, ?, ?)",
-            [(d.id, d.event, d.node, d.role, d.kind) for e in events for d in e._edges],
+            [(d.id, d.event, d.node, d.role, d.kind) for d in new_edges],
         )
         db.executemany(
             "INSERT INTO sources (robot, dataset, source_key, event, digest) "
@@ -446,6 +477,7 @@ class Store:
             len(graph.events),
             len(graph.spatial_edges),
         )
+        self._edge_count = len(graph.event_edges)
         return len(events)
 
     def _write_history(
@@ -472,6 +504,13 @@ class Store:
             [(oid, k + i, *row(s)) for i, s in enumerate(samples[k:])],
         )
         written[k:] = samples[k:]
+
+
+def _moved(samples: list[Any], written: list[Any] | None) -> bool:
+    """Return whether a history differs from what was written: O(1), as changes are suffixes."""
+    if not written:
+        return bool(samples)
+    return len(samples) != len(written) or samples[-1] is not written[-1]
 
 
 def _newest(values: Iterable[T], count: int) -> list[T]:
