@@ -21,11 +21,12 @@ from eggraph.prune import (
     history_expand,
     location_prune,
     object_prune,
+    robot_prune,
     staged_prune,
     time_prune,
 )
 
-PRUNE_STEPS = ("time", "rooms", "objects", "events", "history")
+PRUNE_STEPS = ("time", "rooms", "objects", "events", "history", "robots")
 
 
 def parse_time_range(text: str, timezone: str) -> TimeWindow:
@@ -120,6 +121,9 @@ def register(app: typer.Typer) -> None:
         history: str | None = typer.Option(
             None, "--history", help="Object names or ids whose history to expand."
         ),
+        robots: str | None = typer.Option(
+            None, "--robots", help="Robot ids: keep only the events they observed (a fleet's)."
+        ),
         staged: bool = typer.Option(
             False, "--staged", help="Run the paper's three-stage strategy with these selections."
         ),
@@ -138,15 +142,17 @@ def register(app: typer.Typer) -> None:
             "objects": objects,
             "events": events,
             "history": history,
+            "robots": robots,
         }
         with fail_on_egg_error():
             graph = load_graph(graph_file, timezone=timezone)
             tz = graph.timezone
             if staged:
-                if history is not None:
-                    raise EggError(
-                        "--history is not a selection of the staged strategy", field="--history"
-                    )
+                for flag, value in (("--history", history), ("--robots", robots)):
+                    if value is not None:
+                        raise EggError(
+                            f"{flag} is not a selection of the staged strategy", field=flag
+                        )
                 selection = Selection(
                     time=parse_time_range(time, tz) if time else None,
                     rooms=_room_ids(graph, rooms) if rooms is not None else None,
@@ -218,4 +224,6 @@ def _apply(graph: EventGroundingGraph, view: View, step: str, value: str) -> Vie
         return object_prune(view, _object_ids(graph, value, "--objects"))
     if step == "events":
         return event_prune(view, _event_ids(graph, value))
+    if step == "robots":
+        return robot_prune(view, _split(value))
     return history_expand(graph, view, _object_ids(graph, value, "--history"))

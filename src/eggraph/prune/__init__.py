@@ -7,6 +7,7 @@ from eggraph.prune.operators import (
     history_expand,
     location_prune,
     object_prune,
+    robot_prune,
     time_prune,
 )
 from eggraph.prune.staged import (
@@ -35,6 +36,7 @@ __all__ = [
     "merge_selection",
     "object_prune",
     "plan_and_prune",
+    "robot_prune",
     "stage1_prune",
     "staged_prune",
     "time_prune",

@@ -22,7 +22,7 @@ from dataclasses import dataclass
 from enum import Enum
 
 from eggraph.errors import GraphError
-from eggraph.graph import EventGroundingGraph, View
+from eggraph.graph import ROBOT, EventGroundingGraph, View
 
 
 @dataclass(frozen=True, slots=True)
@@ -148,3 +148,24 @@ def history_expand(graph: EventGroundingGraph, view: View, objects: Iterable[int
     events = {ev for o in chosen for ev in graph.events_of(o)}
     spatial = chosen | {e.node for ev in events for e in graph.edges_of_event(ev)}
     return View(graph, frozenset(spatial), frozenset(events))
+
+
+def robot_prune(view: View, robots: Iterable[str]) -> View:
+    """F^R(G', R): keep the events that robots R observed; not one of the paper's operators.
+
+    N^E* = {n^E_T ∈ N^E' | robot(n^E_T) ∈ R}, robot() being the event's ``robot`` attribute
+    (``eggraph.graph.ROBOT``: set for events ingested through a store); N^S* = N^S' — which
+    robot saw what restricts what happened, not the world it happened in. O(|N^E'|).
+
+    For a fleet's questions that name a robot ("what did r2 see in the kitchen?"): a planner
+    reads the robot and prunes with this first. TODO(reasoner owner): read robot names in the
+    offline planner's question programs and apply this before stage 1.
+    """
+    wanted = set(robots)
+    graph = view.graph
+    kept = {
+        ev
+        for ev in view.events
+        if graph.events[ev].has_attributes and graph.events[ev].attributes.get(ROBOT) in wanted
+    }
+    return view.with_nodes(view.spatial, kept)

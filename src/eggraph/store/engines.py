@@ -45,6 +45,10 @@ class Engine(Protocol):
         """Return what the engine's own integrity check finds wrong (empty: clean)."""
         ...
 
+    def has_table(self, name: str) -> bool:
+        """Return whether the database has a table called ``name``."""
+        ...
+
     def close(self) -> None:
         """Close the connection."""
         ...
@@ -115,6 +119,11 @@ class SQLiteEngine:
         found += [f"foreign key: {r}" for r in self.query("PRAGMA foreign_key_check")]
         return found
 
+    def has_table(self, name: str) -> bool:
+        return bool(
+            self.query("SELECT 1 FROM sqlite_master WHERE type = 'table' AND name = ?", (name,))
+        )
+
     def close(self) -> None:
         self._db.close()
 
@@ -169,14 +178,12 @@ class PostgresEngine:
             yield
 
     def integrity_problems(self) -> list[str]:
-        # The server enforces keys and checks at every write; what is left to check is that
-        # every node row has its record.
-        rows = self.query(
-            "SELECT n.id FROM nodes n WHERE NOT EXISTS (SELECT 1 FROM rooms r WHERE r.id = n.id)"
-            " AND NOT EXISTS (SELECT 1 FROM objects o WHERE o.id = n.id)"
-            " AND NOT EXISTS (SELECT 1 FROM events e WHERE e.id = n.id) LIMIT 10"
-        )
-        return [f"node {r[0]} has no record" for r in rows]
+        # The server checks keys and constraints at every write and has no cheap page check
+        # built in (amcheck is an extension); the store's own checks follow.
+        return []
+
+    def has_table(self, name: str) -> bool:
+        return self.query("SELECT to_regclass(?)", (name,))[0][0] is not None
 
     def close(self) -> None:
         self._db.close()

@@ -108,10 +108,9 @@ class Store:
 
     def version(self) -> int:
         """Return the store's schema version (0: an empty database)."""
-        try:
-            rows = self.engine.query("SELECT value FROM meta WHERE key = 'schema_version'")
-        except StoreError:
+        if not self.engine.has_table("meta"):
             return 0
+        rows = self.engine.query("SELECT value FROM meta WHERE key = 'schema_version'")
         return int(rows[0][0]) if rows else 0
 
     def _migrate(self) -> None:
