@@ -1,0 +1,164 @@
+"""Benchmark the store: a year built into SQLite, ingest rates, opening a big store, crash trials.
+
+- year: ``egg build``'s store path over a records dataset (default: the issue's year, made with
+  ``egg sim --seed 12 --days 365 --no-render --activities-per-day 280 --observe-fraction 1``);
+- ingest: events/s appended with ``observe_many`` (batches of 500) into SQLite, and into
+  PostgreSQL when ``--pg URL`` is given;
+- open: a store of ``--open-events`` synthetic events (bench_graph's graph) opened and asked a
+  first question, and the resident bytes per event of the opened memory;
+- kills: ``--kills N`` SIGKILLs of an ingest at random moments; each time the store must pass its
+  integrity check, hold every append that returned, and a re-run must add each missing event once.
+
+Run:  .venv/bin/python bench/bench_store.py --year DIR [--pg URL] [--open-events 1000000] [--kills 50]
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import random
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+from rich.console import Console
+from rich.table import Table
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+from bench_graph import build, rss_bytes
+from eggraph import Memory
+from eggraph.store import Store
+
+WORKER = """
+import json, sys
+from eggraph import Memory
+with Memory.open(sys.argv[1], dataset="bench") as memory:
+    for line in open(sys.argv[2]):
+        memory.observe(line)
+        r = json.loads(line)
+        print(r["batch"] + "/" + r["event"], flush=True)
+"""
+
+
+def year(dataset: Path, folder: Path) -> dict[str, str]:
+    """Build the dataset into a new SQLite store through ``egg build --store``."""
+    db = folder / "year.db"
+    began = time.perf_counter()
+    subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "eggraph.cli",
+            "build",
+            str(dataset),
+            "--store",
+            str(db),
+            "--no-progress",
+        ],
+        check=True,
+        stdout=subprocess.DEVNULL,
+    )
+    seconds = time.perf_counter() - began
+    with Store.open(db, create=False) as store:
+        events = store.count("events")
+    return {"year build into SQLite": f"{events:,} events in {seconds:.1f} s"}
+
+
+def ingest_rate(location: str, lines: list[str]) -> float:
+    """Return events/s appended to ``location`` by ``observe_many`` in batches of 500."""
+    with Memory.open(location, dataset="rate") as memory:
+        began = time.perf_counter()
+        for i in range(0, len(lines), 500):
+            memory.observe_many(lines[i : i + 500])
+        return len(lines) / (time.perf_counter() - began)
+
+
+def open_and_ask(n: int, folder: Path) -> dict[str, str]:
+    """Put an ``n``-event graph in a store, then time opening it and a first answer."""
+    db = folder / f"open{n}.db"
+    with Store.open(db) as store:
+        store.put(build(n))
+    before = rss_bytes()
+    began = time.perf_counter()
+    memory = Memory.open(db, create=False)
+    opened = time.perf_counter() - began
+    answer = memory.ask("Which mug was used most often for coffee?")
+    first = time.perf_counter() - began
+    per_event = (rss_bytes() - before) / n
+    memory.close()
+    return {
+        f"open a {n:,}-event SQLite store": f"{opened:.2f} s",
+        "… and answer a first question": f"{first:.2f} s ({answer.value})"[:60],
+        "resident bytes per event (opened + asked)": f"{per_event:,.0f}",
+    }
+
+
+def kills(trials: int, lines: list[str], folder: Path) -> dict[str, str]:
+    """Kill an ingest ``trials`` times at random moments; check and resume each time."""
+    records = folder / "kill.jsonl"
+    records.write_text("\n".join(lines) + "\n")
+    rng = random.Random(0)
+    ok = 0
+    for trial in range(trials):
+        db = folder / f"kill{trial}.db"
+        worker = subprocess.Popen(
+            [sys.executable, "-c", WORKER, str(db), str(records)],
+            stdout=subprocess.PIPE,
+            stderr=subprocess.DEVNULL,
+            text=True,
+        )
+        time.sleep(rng.uniform(1.0, 4.0))
+        worker.send_signal(signal.SIGKILL)
+        out, _ = worker.communicate()
+        returned = set(out.split())
+        with Store.open(db, create=False) as store:
+            clean = store.integrity_problems() == []
+            held = returned <= store.known_sources("robot", "bench")
+        subprocess.run(
+            [sys.executable, "-c", WORKER, str(db), str(records)], check=True, capture_output=True
+        )
+        with Store.open(db, create=False) as store:
+            once = store.count("events") == store.count("sources") == len(lines)
+        ok += clean and held and once
+        db.unlink()
+    return {"kill -9 trials passed": f"{ok} / {trials}"}
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument(
+        "--year", type=Path, help="records dataset of the year (observations.jsonl)"
+    )
+    parser.add_argument("--pg", help="postgresql:// URL of an empty database for the ingest rate")
+    parser.add_argument("--rate-events", type=int, default=5000)
+    parser.add_argument("--open-events", type=int, default=100_000)
+    parser.add_argument("--kills", type=int, default=0)
+    args = parser.parse_args()
+    rows: dict[str, str] = {}
+    with tempfile.TemporaryDirectory(prefix="egg-bench-store-") as tmp:
+        folder = Path(tmp)
+        if args.year is not None:
+            rows.update(year(args.year, folder))
+            with (args.year / "observations.jsonl").open() as handle:
+                lines = [next(handle).strip() for _ in range(args.rate_events)]
+            rows["ingest into SQLite"] = (
+                f"{ingest_rate(str(folder / 'rate.db'), lines):,.0f} events/s"
+            )
+            if args.pg:
+                rows["ingest into PostgreSQL"] = f"{ingest_rate(args.pg, lines):,.0f} events/s"
+            if args.kills:
+                rows.update(kills(args.kills, lines[:300], folder))
+        rows.update(open_and_ask(args.open_events, folder))
+    table = Table(title="egg store", show_header=False)
+    for key, value in rows.items():
+        table.add_row(key, value)
+    Console().print(table)
+    print(f"command: {' '.join(sys.argv)}  (cores: {os.cpu_count()})")
+
+
+if __name__ == "__main__":
+    main()
