@@ -50,9 +50,7 @@ def year(dataset: Path, folder: Path) -> dict[str, str]:
     began = time.perf_counter()
     subprocess.run(
         [
-            sys.executable,
-            "-m",
-            "eggraph.cli",
+            str(Path(sys.executable).parent / "egg"),
             "build",
             str(dataset),
             "--store",
