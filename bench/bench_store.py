@@ -113,9 +113,11 @@ def kills(trials: int, lines: list[str], folder: Path) -> dict[str, str]:
         worker.send_signal(signal.SIGKILL)
         out, _ = worker.communicate()
         returned = set(out.split())
-        with Store.open(db, create=False) as store:
-            clean = store.integrity_problems() == []
-            held = returned <= store.known_sources("robot", "bench")
+        clean, held = True, not returned  # killed before it made the store: nothing returned
+        if db.exists():
+            with Store.open(db, create=False) as store:
+                clean = store.integrity_problems() == []
+                held = returned <= store.known_sources("robot", "bench")
         subprocess.run(
             [sys.executable, "-c", WORKER, str(db), str(records)], check=True, capture_output=True
         )
@@ -124,6 +126,18 @@ def kills(trials: int, lines: list[str], folder: Path) -> dict[str, str]:
         ok += clean and held and once
         db.unlink()
     return {"kill -9 trials passed": f"{ok} / {trials}"}
+
+
+class _Rows(dict[str, str]):
+    """The table's rows, each also printed as it is measured (a long run shows progress)."""
+
+    def update(self, more: dict[str, str]) -> None:  # type: ignore[override]
+        for key, value in more.items():
+            self[key] = value
+
+    def __setitem__(self, key: str, value: str) -> None:
+        print(f"{key}: {value}", flush=True)
+        super().__setitem__(key, value)
 
 
 def main() -> None:
@@ -136,7 +150,7 @@ def main() -> None:
     parser.add_argument("--open-events", type=int, default=100_000)
     parser.add_argument("--kills", type=int, default=0)
     args = parser.parse_args()
-    rows: dict[str, str] = {}
+    rows = _Rows()
     with tempfile.TemporaryDirectory(prefix="egg-bench-store-") as tmp:
         folder = Path(tmp)
         if args.year is not None:
@@ -148,9 +162,9 @@ def main() -> None:
             )
             if args.pg:
                 rows["ingest into PostgreSQL"] = f"{ingest_rate(args.pg, lines):,.0f} events/s"
-            if args.kills:
-                rows.update(kills(args.kills, lines[:300], folder))
         rows.update(open_and_ask(args.open_events, folder))
+        if args.year is not None and args.kills:
+            rows.update(kills(args.kills, lines[:300], folder))
     table = Table(title="egg store", show_header=False)
     for key, value in rows.items():
         table.add_row(key, value)

@@ -158,9 +158,9 @@ def test_save_is_atomic_and_leaves_the_old_file_on_failure(
     def interrupted(_fd: int) -> None:
         raise OSError("disk full")
 
-    from eggraph.formats import io
+    from eggraph import fileio
 
-    monkeypatch.setattr(io.os, "fsync", interrupted)
+    monkeypatch.setattr(fileio.os, "fsync", interrupted)
     with pytest.raises(OSError, match="disk full"):
         eggraph.save(make_graph(2, events=20), path)
     assert path.read_text() == before
