@@ -46,3 +46,7 @@ class ReasonerError(EggError):
 
 class SourceError(EggError):
     """An importer's input (scene graph, caption memory, bag, action log) that cannot be read."""
+
+
+class StoreError(EggError):
+    """A memory store that cannot be opened, is of a newer schema, or refused a write."""

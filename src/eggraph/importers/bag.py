@@ -41,7 +41,7 @@ from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn
 
 from eggraph.clock import NS_PER_S, parse_wall, zone
 from eggraph.errors import EggError, SourceError
-from eggraph.formats.io import write_atomic
+from eggraph.fileio import write_atomic
 from eggraph.importers.common import read_text
 
 EXTRA = "bags"
