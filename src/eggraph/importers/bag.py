@@ -36,13 +36,12 @@ import cv2
 import numpy as np
 import numpy.typing as npt
 import yaml
-from rich.console import Console
-from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn
 
 from eggraph.clock import NS_PER_S, parse_wall, zone
 from eggraph.errors import EggError, SourceError
 from eggraph.fileio import write_atomic
 from eggraph.importers.common import read_text
+from eggraph.progress import counting_bar
 
 EXTRA = "bags"
 MAX_FRAMES = 8
@@ -443,15 +442,7 @@ def _read_frames(
     poses: list[StampedPose] = []
     tree = TfTree()
     info = None
-    console = Console(stderr=True)
-    bar = Progress(
-        TextColumn("reading the bag"),
-        BarColumn(),
-        MofNCompleteColumn(),
-        console=console,
-        disable=not (progress and console.is_terminal),
-        transient=True,
-    )
+    bar = counting_bar("reading the bag", progress, eta=False)
     total = sum(c.msgcount for c in [*connections, *tf_topics])
     with bar:
         task = bar.add_task("messages", total=total)

@@ -36,8 +36,6 @@ from typing import Any
 import cv2
 import numpy as np
 import numpy.typing as npt
-from rich.console import Console
-from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
 
 from eggraph.errors import DatasetError, EggError, LookupFailed
 from eggraph.graph import (
@@ -64,6 +62,7 @@ from eggraph.perception.captioning import (
 )
 from eggraph.perception.geometry import Extent
 from eggraph.perception.reid import ReIdentifier, Track, get_reid
+from eggraph.progress import counting_bar
 
 MAX_VIEWS = 4
 """Views of an object (largest crops) kept for its caption (§V-A: multiple perspectives)."""
@@ -235,16 +234,7 @@ def _observe_all(
 
     threads = workers or min(8, os.cpu_count() or 1)
     results: list[EventObservation] = []
-    console = Console(stderr=True)
-    bar = Progress(
-        TextColumn("measuring events"),
-        BarColumn(),
-        MofNCompleteColumn(),
-        TimeRemainingColumn(),
-        console=console,
-        disable=not (progress and console.is_terminal),
-        transient=True,
-    )
+    bar = counting_bar("measuring events", progress)
     with bar, ThreadPoolExecutor(max_workers=threads) as pool:
         task = bar.add_task("events", total=len(paths))
         for outcome in pool.map(one, paths):

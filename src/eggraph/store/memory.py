@@ -14,13 +14,11 @@ from collections.abc import Callable, Iterable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
-from rich.console import Console
-from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
-
 from eggraph.ingest.observe import EventObservation
 from eggraph.ingest.online import Ingestor, batches, dataset_observations
 from eggraph.ingest.records import parse_record
 from eggraph.ingest.report import BuildReport
+from eggraph.progress import counting_bar
 from eggraph.reason.memory import Memory
 from eggraph.store.store import Source, Store
 
@@ -137,16 +135,7 @@ class StoredMemory(Memory):
         if zone and not self.graph.events and self.graph.timezone != zone:
             self.graph.timezone = zone
         self._ingestor.captions = layout.captions()
-        console = Console(stderr=True)
-        bar = Progress(
-            TextColumn("storing events"),
-            BarColumn(),
-            MofNCompleteColumn(),
-            TimeRemainingColumn(),
-            console=console,
-            disable=not (progress and console.is_terminal),
-            transient=True,
-        )
+        bar = counting_bar("storing events", progress)
         with bar:
             task = bar.add_task("events", total=len(observations))
             for chunk in batches(observations, batch):
