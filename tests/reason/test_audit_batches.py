@@ -32,7 +32,7 @@ FLOORS = {
     "batch_b2": 0.62,
     "batch_b3": 0.61,
     "batch_b4": 0.57,
-    "batch_b5": 0.52,
+    "batch_b5": 0.54,
     "batch_c1": 0.57,
     "batch_c2": 0.45,
     "batch_c3": 0.58,

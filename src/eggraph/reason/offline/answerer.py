@@ -147,6 +147,9 @@ _BEING_SOMEWHERE = frozenset(
 _STATE_ALIASES = {"running": "on", "shut": "closed", "lit": "on", "opened": "open"}
 """State words that name the same state as a device log's "on" / "closed"."""
 
+_STEP_GAP_NS = 120 * NS_PER_S
+"""Consecutive matching events at most this far apart are steps of one activity."""
+
 _FEW = 3
 """More objects than this answering a question about one role is a list, not an answer."""
 _ABSENCE = 0.75
@@ -475,6 +478,34 @@ class _Solver:
                 f"the question asks for occasion {n} but only {len(occasions)} were observed"
             )
         return occasions[n - 1] if n > 0 else occasions[n]
+
+    def _run_around(self, event: EventNode, matching: list[EventNode]) -> list[EventNode]:
+        """Return the run of matching events around ``event`` that follow one another with
+        no other event of G_Q in between and gaps of at most ``_STEP_GAP_NS``: the steps of one
+        activity, as action-step logs record it. Separate occasions are never consecutive."""
+        graph = self.graph
+        order = sorted(
+            (graph.events[e] for e in self.view.events if graph.events[e].start <= self.now),
+            key=lambda e: (e.start, e.id),
+        )
+        wanted = {e.id for e in matching}
+        at = next((i for i, e in enumerate(order) if e.id == event.id), None)
+        if at is None:
+            return [event]
+        lo = hi = at
+        while (
+            lo > 0
+            and order[lo - 1].id in wanted
+            and order[lo].start - order[lo - 1].end <= _STEP_GAP_NS
+        ):
+            lo -= 1
+        while (
+            hi + 1 < len(order)
+            and order[hi + 1].id in wanted
+            and order[hi + 1].start - order[hi].end <= _STEP_GAP_NS
+        ):
+            hi += 1
+        return order[lo : hi + 1]
 
     def why_no_events(self) -> str:
         a = self.a
@@ -1416,6 +1447,14 @@ class _Solver:
             r.confidence = min(r.confidence, _ONE_OF_MANY)
         r.time = event.end if a.endpoint == "end" else event.start
         r.interval = (event.start, event.end)
+        if a.focus is Focus.INTERVAL and a.relation is None:
+            # "from when to when was I washing the car?": an activity logged as a run of steps
+            # spans the run around the chosen step
+            run = self._run_around(event, events)
+            if len(run) > 1:
+                r.interval = (run[0].start, max(e.end for e in run))
+                r.nodes_used += [e.id for e in run if e.id != event.id]
+                self.trace.append(f"run of consecutive matching steps -> events {_ids(run)}")
         r.duration = (event.end - event.start) / NS_PER_S
         r.nodes_used.append(event.id)
         r.edges_used += self._edges_to_targets(event)
