@@ -222,7 +222,7 @@ _TOTAL_WORDS = frozenset(["total", "altogether", "overall", "combined", "spend",
 _POSITION_WORDS = frozenset(
     ["position", "coordinate", "coordinates", "xyz", "exact", "exactly", "precise", "precisely"]
 )
-_SEEN_WORDS = frozenset(["see", "saw", "seen", "observe", "notice", "spot"])
+_SEEN_WORDS = frozenset(["see", "saw", "seen", "observe", "notice", "spot", "catch", "witness"])
 _FOCUS_NOUNS = frozenset(
     [
         "room",

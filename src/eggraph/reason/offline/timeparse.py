@@ -75,7 +75,7 @@ _PARTS: dict[str, tuple[float, float]] = {
     "morning": (5, 12),
     "afternoon": (12, 18),
     "evening": (18, 24),
-    "night": (21, 30),
+    "night": (18, 30),  # "Friday night", like "last night" and "tonight": from the evening on
     "noon": (11.5, 12.5),
     "midday": (11.5, 12.5),
     "lunchtime": (11.5, 14),
