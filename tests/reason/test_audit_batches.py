@@ -34,13 +34,13 @@ FLOORS = {
     "batch_b4": 0.57,
     "batch_b5": 0.54,
     "batch_c1": 0.57,
-    "batch_c2": 0.45,
+    "batch_c2": 0.48,
     "batch_c3": 0.58,
     "batch_c4": 0.56,
-    "batch_c5": 0.55,
+    "batch_c5": 0.60,
     "batch_d1": 0.64,
     "batch_d2": 0.59,
-    "batch_d3": 0.68,
+    "batch_d3": 0.70,
     "batch_d4": 0.74,
 }
 """Mean score over each batch's answerable questions, as reached (first contact is lower)."""
@@ -81,8 +81,8 @@ def test_confidence_separates_right_from_wrong(scored: dict[str, list[AuditRow]]
     right answers above wrong ones (AUROC) — far from the issue's 0.95 / 0.90, but held."""
     rows = [r for batch in scored.values() for r in batch]
     figures = calibration(rows)
-    assert figures["accuracy_at"] is not None and figures["accuracy_at"] >= 0.84
-    assert figures["auroc"] is not None and figures["auroc"] >= 0.78
+    assert figures["accuracy_at"] is not None and figures["accuracy_at"] >= 0.85
+    assert figures["auroc"] is not None and figures["auroc"] >= 0.79
 
 
 def test_an_unanswerable_question_is_right_only_when_the_answer_says_unsure() -> None:

@@ -213,6 +213,9 @@ _ORDINALS: dict[str, int] = {
 }
 """Ordinals beyond first and last; "second to last" / "penultimate" count from the end."""
 _FROM_END = frozenset(["last", "final", "latest"])
+_SOMEONE = frozenset(
+    ["anyone", "anybody", "someone", "somebody", "me", "him", "her", "them", "us", "the", "a"]
+)
 _SPAN_WORDS = frozenset(["to", "till", "until", "from"])
 _RANK_WORDS = frozenset(["longest", "shortest", "fewest", "least", "most"])
 """Superlatives read as a rank (``Analysis.rank``), never as an activity word."""
@@ -620,6 +623,8 @@ class Analyzer:
                 continue
             tok = tokens[i]
             lem = tok.lemma
+            if lem in _SEEN_WORDS and i + 1 < len(tokens) and tokens[i + 1].text in _SOMEONE:
+                continue  # "did you catch anyone making calls": the robot saw, the call happened
             if tok.text in _PRONOUNS or lem in _PRONOUNS:
                 clause.pronoun = True
                 continue
@@ -678,6 +683,15 @@ class Analyzer:
             for i in positions
         ):
             light_words.add("have")  # "had a coffee", "having lunch": "have" is a stop word
+        # a verb another concept's phrase already holds ("making" beside "phone calls", whose
+        # paraphrases include "make a call") adds nothing of its own
+        phrases = [c for c in kept if len(c.alternatives[0][0]) > 1]
+        kept = [
+            c
+            for c in kept
+            if len(c.alternatives[0][0]) > 1
+            or not any(c.alternatives[0][0] < alt for p in phrases for alt, _ in p.alternatives)
+        ]
         kept = index.consumables(kept, light_words)
         named = {lem for m in clause.mentions if m.head for lem in m.head}
         grounded: list[Concept] = []

@@ -798,6 +798,10 @@ PARTICLES: frozenset[str] = frozenset(
         "aside",
         "together",
         "apart",
+        "outside",
+        "inside",
+        "outdoors",
+        "indoors",
     ]
 )
 """Verb particles ("pick up", "bring over"): part of a phrase when the lexicon knows it,
