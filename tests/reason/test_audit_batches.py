@@ -28,6 +28,7 @@ FLOORS = {
     "batch_a3": 0.73,
     "batch_a4": 0.75,
     "batch_a5": 0.79,
+    "batch_a6": 0.65,
     "batch_b1": 0.40,
     "batch_b2": 0.62,
     "batch_b3": 0.61,
