@@ -24,17 +24,17 @@ BATCHES = sorted(AUDITS.glob("batch_*.json"))
 
 FLOORS = {
     "batch_a1": 0.76,
-    "batch_a2": 0.65,
+    "batch_a2": 0.68,
     "batch_a3": 0.73,
     "batch_a4": 0.75,
     "batch_a5": 0.79,
-    "batch_a6": 0.65,
+    "batch_a6": 0.72,
     "batch_b1": 0.40,
     "batch_b2": 0.62,
     "batch_b3": 0.61,
     "batch_b4": 0.57,
     "batch_b5": 0.54,
-    "batch_c1": 0.57,
+    "batch_c1": 0.60,
     "batch_c2": 0.48,
     "batch_c3": 0.58,
     "batch_c4": 0.56,
@@ -83,7 +83,7 @@ def test_confidence_separates_right_from_wrong(scored: dict[str, list[AuditRow]]
     rows = [r for batch in scored.values() for r in batch]
     figures = calibration(rows)
     assert figures["accuracy_at"] is not None and figures["accuracy_at"] >= 0.85
-    assert figures["auroc"] is not None and figures["auroc"] >= 0.79
+    assert figures["auroc"] is not None and figures["auroc"] >= 0.80
 
 
 def test_an_unanswerable_question_is_right_only_when_the_answer_says_unsure() -> None:

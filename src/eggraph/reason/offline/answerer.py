@@ -933,7 +933,16 @@ class _Solver:
             hits: list[int] = []
             for oid in best_candidates(target):
                 obj = graph.objects[oid]
-                if (
+                if a.every == "time":
+                    # "has it always been in the office?": every room it was ever in
+                    stays = [
+                        e
+                        for e in graph.parent_edges(oid)
+                        if e.parent in graph.rooms and e.start <= self.now
+                    ]
+                    in_room = bool(stays) and all(e.parent in rooms for e in stays)
+                    hits = [e.id for e in stays if e.parent not in rooms][:3]
+                elif (
                     a.time.start is not None
                     or (a.time.end is not None and a.time.point is None)
                     or a.time.ever

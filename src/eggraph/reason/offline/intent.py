@@ -931,7 +931,12 @@ class Analyzer:
                 continue  # "a day on which", "on the desk": a preposition, not a state
             if tokens[i].text in STATE_WORDS and tokens[i].text not in ("working",):
                 a.state = tokens[i].text
-        if re.search(r"\b(?:is|was)\s+there\s+(?:a|any|one)\s+day\b", a.question.lower()):
+        if re.search(
+            r"\b(?:is|was)\s+there\s+(?:a|any|one)\s+day\b"
+            r"|\b(?:on\s+)?(?:all|each|every\s+one)\s+(?:of\s+)?(?:the\s+|these\s+|those\s+)?"
+            r"(?:\w+\s+)?days\b",
+            a.question.lower(),
+        ):
             # "was there a day on which I did not ...": not every day
             a.every = "day"
 

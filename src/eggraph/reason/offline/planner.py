@@ -209,6 +209,8 @@ def _single(a: Analysis) -> bool:
     return (
         a.rank is None
         and a.anchor is None
+        and a.nth is None  # "the second time": every occasion must stay to count to two
+        and a.every is None  # "every day", "always": so must every occasion to check them all
         and not a.negated
         and (a.order is not None or a.focus in (Focus.SINCE, Focus.YESNO))
         and a.focus not in (Focus.COUNT, Focus.DURATION)
