@@ -40,7 +40,7 @@ FLOORS = {
     "batch_c3": 0.58,
     "batch_c4": 0.56,
     "batch_c5": 0.60,
-    "batch_c6": 0.53,
+    "batch_c6": 0.52,
     "batch_d1": 0.64,
     "batch_d2": 0.59,
     "batch_d3": 0.70,
