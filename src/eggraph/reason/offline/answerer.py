@@ -384,7 +384,9 @@ class _Solver:
         occasion before the next one — all of them when every occasion was followed, none
         when one was not (a universal over the anchor's occasions)."""
         occasions = _occasions(anchors)
-        fence = {e.id for e in anchors}
+        # "each time X, did I Y?" wants a Y after X; "was the box used every time I had
+        # lunch?" (no activity of its own) is satisfied by the lunch itself
+        fence = {e.id for e in anchors} if self.a.main.concepts else set()
         kept: list[EventNode] = []
         unmet: list[EventNode] = []
         for i, anchor in enumerate(occasions):
