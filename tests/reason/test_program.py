@@ -146,3 +146,14 @@ def test_an_ordinal_inside_the_anchor_chooses_the_anchor_occasion(
         "What did I do right after making coffee for the first time?", now=NOW
     )
     assert answer.value != first.value
+
+
+def test_an_anchor_without_a_verb_borrows_the_main_clause_s(
+    office_graph: EventGroundingGraph,
+) -> None:
+    """ "Did I make coffee with the red mug before the blue one?": the anchor is making coffee
+    with the blue mug, and "before" means before the first such occasion."""
+    program = _program(office_graph, "Did I make coffee in the red mug before the blue mug?")
+    node = program.root.events  # type: ignore[attr-defined]
+    assert isinstance(node, Relate) and node.anchors == "first"
+    assert node.anchor.activity == node.events.activity

@@ -558,6 +558,10 @@ class Analyzer:
         )
         if anchor_range is not None and analysis.anchor is not None:
             analysis.anchor_nth = _ordinal_in([tokens[i].text for i in range(*anchor_range)])
+            kept = analysis.anchor
+            if kept.mentions and not (kept.concepts or kept.light) and main.concepts:
+                # "did I peel the potatoes before the carrots?": the anchor's verb is elided
+                kept.concepts = list(main.concepts)
         analysis.endpoint = (
             "end" if {"end", "finish", "stop", "ended", "finished", "stopped"} & words else "start"
         )

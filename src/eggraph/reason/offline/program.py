@@ -177,6 +177,8 @@ def compile_program(a: Analysis, tz: str) -> Program:
             if a.focus.value in ("yesno", "count") and not a.immediate
             else ("first" if a.order == "first" and not a.immediate else "last")
         )
+        if a.focus.value == "yesno" and a.relation == "before" and not a.immediate:
+            anchors = "first"  # "did I X before Y?": before Y first happened
         until = _scan(a.anchor2, a, tz, anchor=True) if a.anchor2 is not None else None
         if a.relation == "between":
             anchors = "pair"
