@@ -41,6 +41,7 @@ from eggraph.clock import NS_PER_S, parse_wall, zone
 from eggraph.errors import EggError, SourceError
 from eggraph.fileio import write_atomic
 from eggraph.importers.common import read_text
+from eggraph.perception.geometry import quaternion_product
 from eggraph.progress import counting_bar
 
 EXTRA = "bags"
@@ -184,28 +185,17 @@ def _stamp(header: Any) -> int:
     return int(header.stamp.sec) * NS_PER_S + int(header.stamp.nanosec)
 
 
-def _qmul(a: Quat, b: Quat) -> Quat:
-    ax, ay, az, aw = a
-    bx, by, bz, bw = b
-    return (
-        aw * bx + ax * bw + ay * bz - az * by,
-        aw * by - ax * bz + ay * bw + az * bx,
-        aw * bz + ax * by - ay * bx + az * bw,
-        aw * bw - ax * bx - ay * by - az * bz,
-    )
-
-
 def _rotate(q: Quat, v: Vec) -> Vec:
     x, y, z, w = q
     conj: Quat = (-x, -y, -z, w)
-    rx, ry, rz, _ = _qmul(_qmul(q, (v[0], v[1], v[2], 0.0)), conj)
+    rx, ry, rz, _ = quaternion_product(quaternion_product(q, (v[0], v[1], v[2], 0.0)), conj)
     return (rx, ry, rz)
 
 
 def _compose(parent: tuple[Vec, Quat], child: tuple[Vec, Quat]) -> tuple[Vec, Quat]:
     (pt, pq), (ct, cq) = parent, child
     r = _rotate(pq, ct)
-    return (pt[0] + r[0], pt[1] + r[1], pt[2] + r[2]), _normalized(_qmul(pq, cq))
+    return (pt[0] + r[0], pt[1] + r[1], pt[2] + r[2]), _normalized(quaternion_product(pq, cq))
 
 
 def _normalized(q: Quat) -> Quat:

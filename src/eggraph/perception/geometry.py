@@ -39,6 +39,22 @@ EXTENT_PERCENTILE = 0.5
 it, per axis: the extremes, less the last stray pixels."""
 
 
+def quaternion_product(a: Sequence[float], b: Sequence[float]) -> tuple[float, float, float, float]:
+    """Return the Hamilton product a ⊗ b of quaternions (x, y, z, w): rotate by b, then by a.
+
+    (The simulator keeps its own copy, ``sim.camera.multiply``: it imports nothing of the
+    pipeline it is the truth for.)
+    """
+    ax, ay, az, aw = a
+    bx, by, bz, bw = b
+    return (
+        aw * bx + ax * bw + ay * bz - az * by,
+        aw * by - ax * bz + ay * bw + az * bx,
+        aw * bz + ax * by - ay * bx + az * bw,
+        aw * bw - ax * bx - ay * by - az * bz,
+    )
+
+
 def quaternion_matrix(q: Sequence[float]) -> FloatArray:
     """Return the 3×3 rotation matrix of the unit quaternion ``q`` = (x, y, z, w).
 

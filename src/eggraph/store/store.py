@@ -283,6 +283,10 @@ class Store:
                 graph.close_spatial_edge(edge.id, edge.end)
         self._open.update(e.id for e in new_spatial if e.end is None)
         self._open.difference_update(e.id for e in closed if e.end is not None)
+        self._remember_sizes(graph)
+
+    def _remember_sizes(self, graph: EventGroundingGraph) -> None:
+        """Keep the table sizes the next append compares against to find what is new."""
         self._counts = (
             len(graph.rooms),
             len(graph.objects),
@@ -470,13 +474,7 @@ class Store:
         self.revision = rev
         self._open.difference_update(e.id for e in closed)
         self._open.update(e.id for e in spatial if e.end is None)
-        self._counts = (
-            len(graph.rooms),
-            len(graph.objects),
-            len(graph.events),
-            len(graph.spatial_edges),
-        )
-        self._edge_count = len(graph.event_edges)
+        self._remember_sizes(graph)
         return len(events)
 
     def _write_history(
