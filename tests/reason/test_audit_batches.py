@@ -45,7 +45,7 @@ FLOORS = {
     "batch_d2": 0.59,
     "batch_d3": 0.70,
     "batch_d4": 0.74,
-    "batch_d5": 0.58,
+    "batch_d5": 0.60,
 }
 """Mean score over each batch's answerable questions, as reached (first contact is lower)."""
 

@@ -157,3 +157,13 @@ def test_an_anchor_without_a_verb_borrows_the_main_clause_s(
     node = program.root.events  # type: ignore[attr-defined]
     assert isinstance(node, Relate) and node.anchors == "first"
     assert node.anchor.activity == node.events.activity
+
+
+def test_every_morning_checks_the_mornings_of_every_day(office_graph: EventGroundingGraph) -> None:
+    """ "every morning" is each day's morning, not this morning's window."""
+    engine = OfflineEngine()
+    analysis = engine.analysis(
+        office_graph, "Did I make coffee every morning?", parse_wall(NOW, TZ)
+    )
+    assert analysis.every == "day" and analysis.every_part == (5, 12)
+    assert analysis.time.start is None and analysis.time.ever

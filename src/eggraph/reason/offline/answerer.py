@@ -1051,6 +1051,10 @@ class _Solver:
             format_wall(graph.events[e].start, self.tz)[:10] for e in graph.events_within(lo, hi)
         }
         events = self.events()
+        if a.every_part is not None:
+            # "every morning": only the matching events of that part of each day count
+            first, last = a.every_part
+            events = [e for e in events if first <= _local_hour(e.start, self.tz) < last]
         done = {format_wall(e.start, self.tz)[:10] for e in events}
         missed = sorted(observed - done)
         r.boolean = (not missed and bool(observed)) != a.negated
@@ -1917,6 +1921,12 @@ def _shown(r: _Result, tz: str) -> str:
     if r.duration is not None:
         return _fmt_duration(r.duration)
     return _fmt_position(r.position) if r.position is not None else "nothing"
+
+
+def _local_hour(t: int, tz: str) -> float:
+    """Return the wall-clock hour of ``t`` in the scene timezone (14.5 = 14:30)."""
+    wall = format_wall(t, tz)
+    return int(wall[11:13]) + int(wall[14:16]) / 60
 
 
 def _short(ids: Sequence[int]) -> str:

@@ -48,7 +48,7 @@ from eggraph.reason.offline.lexicon import (
     SWITCH_VERBS,
 )
 from eggraph.reason.offline.text import ARTICLES, Token, normalize, tokenize
-from eggraph.reason.offline.timeparse import TimeExpr, parse_time
+from eggraph.reason.offline.timeparse import PARTS_OF_DAY, TimeExpr, parse_time
 
 if TYPE_CHECKING:
     from eggraph.graph import EventGroundingGraph, ObjectNode
@@ -419,6 +419,7 @@ class Analysis:
     order: str | None = None  # "first", "last"
     nth: int | None = None  # an ordinal occasion: 2 = the second, -2 = the second to last
     every: str | None = None  # "day": on every observed day; "time": on every occasion
+    every_part: tuple[float, float] | None = None  # "every morning": hours of each day
     rank: str | None = None  # "most", "least"
     rank_by: str = "count"  # or "duration"
     negated: bool = False
@@ -544,6 +545,12 @@ class Analyzer:
             if all(lo <= a and b <= hi + 1 for a, b in time.spans):
                 # "what did I do after making coffee between 8 and 9?": the time places the anchor
                 main_time, anchor_time = TimeExpr(), time
+        recurring = re.search(
+            r"\b(?:every|each)\s+(?:single\s+)?(morning|afternoon|evening|night)s?\b", norm
+        )
+        if recurring and main_time is time and time.start is not None and not time.point:
+            # "every morning": the mornings of every day, not this morning
+            main_time = TimeExpr(spans=time.spans, ever=True)
         analysis = Analysis(
             question,
             focus,
@@ -569,6 +576,9 @@ class Analyzer:
         analysis.present = bool(focus_info.get("present"))
         analysis.count_of = str(focus_info.get("count_of", "objects"))
         self._selectors(analysis, tokens, main_idx, words)
+        if recurring:
+            analysis.every = "day"
+            analysis.every_part = PARTS_OF_DAY[recurring.group(1)]
         if relation == "whenever" and (main.concepts or main.light):
             analysis.every = None  # the quantifier is the relation: after each anchor occasion
         elif relation == "whenever":

@@ -183,6 +183,10 @@ def _bare_minutes(text: str, ampm: str | None) -> float:
     return hour * 60 + minute + second / 60
 
 
+PARTS_OF_DAY = _PARTS
+"""The hours (start, end; end may pass midnight) of each part of the day, for "every morning"."""
+
+
 def parse_time(text: str, now: int, tz: str) -> TimeExpr:
     """Return the time expression of normalized question ``text`` at ``now`` (ns) in zone ``tz``.
 
