@@ -23,7 +23,7 @@ AUDITS = Path(__file__).parent / "audits"
 BATCHES = sorted(AUDITS.glob("batch_*.json"))
 
 FLOORS = {
-    "batch_a1": 0.76,
+    "batch_a1": 0.77,
     "batch_a2": 0.68,
     "batch_a3": 0.73,
     "batch_a4": 0.75,
@@ -37,15 +37,15 @@ FLOORS = {
     "batch_b6": 0.41,
     "batch_c1": 0.60,
     "batch_c2": 0.48,
-    "batch_c3": 0.58,
+    "batch_c3": 0.60,
     "batch_c4": 0.56,
     "batch_c5": 0.60,
     "batch_c6": 0.52,
     "batch_d1": 0.64,
     "batch_d2": 0.59,
     "batch_d3": 0.70,
-    "batch_d4": 0.74,
-    "batch_d5": 0.60,
+    "batch_d4": 0.75,
+    "batch_d5": 0.61,
 }
 """Mean score over each batch's answerable questions, as reached (first contact is lower)."""
 

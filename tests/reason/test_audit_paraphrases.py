@@ -238,11 +238,6 @@ XFAIL: dict[str, str] = {
         "09:10 sip from the red mug as coffee, which takes inferring what was in the mug from "
         "the brewing before it"
     ),
-    "What was used to scrub the mug?": (
-        "by the reasoner's convention an object named as a participant is part of what was "
-        "used (role_objects), so the mug comes back with the sponge; telling the instrument "
-        "from the thing scrubbed needs the roles' grammar, not their words"
-    ),
 }
 """Questions that still fail after the general fixes, with the reason (strict xfails)."""
 

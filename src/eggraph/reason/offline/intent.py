@@ -587,6 +587,10 @@ class Analyzer:
         analysis.change = _state_change(tokens, main_idx, copular=_copular(body, analysis))
         analysis.definite = _definite_activity(tokens, main_idx, main)
         analysis.stranded = _stranded(tokens, used)
+        if analysis.stranded is None and re.search(
+            r"\b(?:what|which)\b.*\b(?:was|were|is|are|got)\s+used\s+(?:to|for)\b", norm
+        ):
+            analysis.stranded = "with"  # "what was used to dry the dog?": the instrument
         if focus_info.get("seen"):
             analysis.seen = True
             analysis.order = analysis.order or focus_info.get("order")  # type: ignore[assignment]

@@ -11,7 +11,7 @@ from __future__ import annotations
 from collections.abc import Iterable
 
 from eggraph.graph import EventGroundingGraph, View
-from eggraph.reason.offline.grounding import GraphIndex
+from eggraph.reason.offline.grounding import GraphIndex, text_lemmas
 from eggraph.reason.offline.intent import MOTION, Analysis, Clause, Focus, Mention
 
 
@@ -263,7 +263,11 @@ def role_objects(
             if edge.kind != "role" or edge.node in exclude or edge.node not in graph.objects:
                 continue
             anyrole.setdefault(edge.node, []).append(ev)
-            if role_words and edge.role and role_words & set(edge.role.lower().split()):
+            if (
+                role_words
+                and edge.role
+                and role_words & (set(edge.role.lower().split()) | text_lemmas(edge.role))
+            ):
                 by_preposition.setdefault(edge.node, []).append(ev)
             if singles_out and edge.role and index.text_matches(clause.concepts, edge.role) > 0:
                 fitting.setdefault(edge.node, []).append(ev)
