@@ -34,7 +34,7 @@ FLOORS = {
     "batch_b3": 0.61,
     "batch_b4": 0.57,
     "batch_b5": 0.54,
-    "batch_b6": 0.41,
+    "batch_b6": 0.43,
     "batch_c1": 0.60,
     "batch_c2": 0.48,
     "batch_c3": 0.60,

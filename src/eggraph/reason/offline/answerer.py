@@ -601,6 +601,12 @@ class _Solver:
             exclude,
             by_role=by_role,
             preposition=a.stranded if stranded else None,
+            places={
+                o: m.preposition
+                for m in a.places
+                if m.preposition is not None
+                for o in best_candidates(m)
+            },
         )
         targets = self.target_ids()
         if a.target is not None and not a.target.generic:

@@ -372,6 +372,7 @@ class Mention:
     rooms: frozenset[int] = frozenset()
     conflicted: bool = False
     spatial: bool = False  # named after a spatial preposition: "on the table", "from the desk"
+    preposition: str | None = None  # which one: "into" for "what went into the pot?"
 
     @property
     def generic(self) -> bool:
@@ -879,7 +880,8 @@ class Analyzer:
                     last,
                     frozenset(rooms),
                     conflicted,
-                    _after_preposition(tokens, first),
+                    _preposition_before(tokens, first) is not None,
+                    _preposition_before(tokens, first),
                 )
             )
             taken.update(window)
@@ -1187,12 +1189,12 @@ _SPATIAL_PREPOSITIONS = frozenset(
 )
 
 
-def _after_preposition(tokens: list[Token], first: int) -> bool:
-    """Return whether the mention starting at ``first`` follows a spatial preposition."""
+def _preposition_before(tokens: list[Token], first: int) -> str | None:
+    """Return the spatial preposition the mention starting at ``first`` follows, if any."""
     j = first - 1
     while j >= 0 and (tokens[j].text in _DETERMINERS or tokens[j].text in ("of", "to")):
         j -= 1
-    return j >= 0 and tokens[j].text in _SPATIAL_PREPOSITIONS
+    return tokens[j].text if j >= 0 and tokens[j].text in _SPATIAL_PREPOSITIONS else None
 
 
 def _counts_activity_noun(a: Analysis, tokens: list[Token]) -> bool:

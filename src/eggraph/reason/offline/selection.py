@@ -241,6 +241,7 @@ def role_objects(
     *,
     by_role: bool = False,
     preposition: str | None = None,
+    places: dict[int, str] | None = None,
 ) -> dict[int, list[int]]:
     """Return object id → events, for objects in ``events`` whose role fits the clause's activity.
 
@@ -258,11 +259,23 @@ def role_objects(
     fitting: dict[int, list[int]] = {}
     anyrole: dict[int, list[int]] = {}
     by_preposition: dict[int, list[int]] = {}
+    by_place: dict[int, list[int]] = {}
     for ev in events:
+        # "what went into the pot?": in an event where the pot's role is the preposition's
+        # ("into", "destination"), the other objects are what went there
+        placed = any(
+            edge.node in (places or {})
+            and edge.role
+            and ROLE_OF_PREPOSITION.get((places or {})[edge.node], frozenset())
+            & (set(edge.role.lower().split()) | text_lemmas(edge.role))
+            for edge in graph.edges_of_event(ev)
+        )
         for edge in graph.edges_of_event(ev):
             if edge.kind != "role" or edge.node in exclude or edge.node not in graph.objects:
                 continue
             anyrole.setdefault(edge.node, []).append(ev)
+            if placed:
+                by_place.setdefault(edge.node, []).append(ev)
             if (
                 role_words
                 and edge.role
@@ -271,4 +284,4 @@ def role_objects(
                 by_preposition.setdefault(edge.node, []).append(ev)
             if singles_out and edge.role and index.text_matches(clause.concepts, edge.role) > 0:
                 fitting.setdefault(edge.node, []).append(ev)
-    return by_preposition or fitting or anyrole
+    return by_preposition or by_place or fitting or anyrole
