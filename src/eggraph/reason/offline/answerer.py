@@ -854,6 +854,16 @@ class _Solver:
         edge = max(valid, key=lambda e: (e.start, e.id))
         return edge, graph.objects[edge.parent]
 
+    def _place_of(self, edge: SpatialEdge, holder: ObjectNode, t: int) -> str:
+        """Return "in the pot on the dresser": the support, and what it rests on in turn (one
+        level: a plant in a pot on a shelf)."""
+        place = f"{'in' if edge.relation == 'in' else 'on'} the {_spoken_object(holder)}"
+        outer = self.support_at(holder, t)
+        if outer is not None and outer[1].id != holder.id:
+            above, base = outer
+            place += f" {'in' if above.relation == 'in' else 'on'} the {_spoken_object(base)}"
+        return place
+
     def _last_seen(self, obj: ObjectNode, before: int | None = None) -> int:
         limit = self.now if before is None else before
         sample = obj.position_at(limit)
@@ -1259,7 +1269,7 @@ class _Solver:
             edge, holder = support
             r.edges_used.append(edge.id)
             r.nodes_used.append(holder.id)
-            place = f"{'in' if edge.relation == 'in' else 'on'} the {_spoken_object(holder)}"
+            place = self._place_of(edge, holder, t)
             r.text = f"{place} in the {name}"
             r.because += f", {place} (spatial edge {edge.id})"
         gone = self._carried_off(obj, t)
@@ -1298,7 +1308,7 @@ class _Solver:
             return None
         edge, holder = support
         room = self.room_at(obj, t, r)
-        place = f"{'in' if edge.relation == 'in' else 'on'} the {_spoken_object(holder)}"
+        place = self._place_of(edge, holder, t)
         where = f" in the {_spoken(self.graph.rooms[room].name)}" if room is not None else ""
         r.nodes = [holder.name]
         r.text = place + where
