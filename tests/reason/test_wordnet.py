@@ -41,11 +41,13 @@ def test_reading_tells_things_from_actions_and_fillers() -> None:
     assert WN.reading("unbroken") is None
 
 
-def test_verbs_generalize_to_what_they_are_ways_of() -> None:
-    """To chop is to cut; to sip is to drink."""
+def test_verbs_specialize_into_their_ways() -> None:
+    """To chop is a way to cut, to sip a way to drink; "fill" is not a way to eat (its
+    commonest sense is to make full)."""
     assert WN is not None
-    assert "cut" in WN.verb_generalizations("chop")
-    assert "drink" in WN.verb_generalizations("sip")
+    assert "chop" in WN.verb_specializations("cut")
+    assert "sip" in WN.verb_specializations("drink")
+    assert "fill" not in WN.verb_specializations("eat")
 
 
 def test_wordnet_can_be_turned_off(monkeypatch: pytest.MonkeyPatch) -> None:

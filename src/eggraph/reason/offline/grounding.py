@@ -496,7 +496,7 @@ class GraphIndex:
         ):
             # "did I cut the onion?" matches "chops the onion": WordNet's ways of cutting, as
             # far as the graph uses them
-            for way in self.wordnet.verb_specializations(key[0], senses=1, depth=1):
+            for way in self.wordnet.verb_specializations(key[0]):
                 words = tuple(way.split("_"))
                 if (
                     way not in _TOO_GENERAL_VERBS

@@ -42,7 +42,6 @@ class Scan:
     light: bool = False
     missing: tuple[str, ...] = ()
     ignored: tuple[str, ...] = ()
-    clause: str = "main"
     span: tuple[int | None, int | None] | None = field(default=None, repr=False, compare=False)
     """The window in ns (either side None = open), as the planner's T_Q reads it."""
     point: int | None = field(default=None, repr=False, compare=False)
@@ -149,7 +148,6 @@ class Program:
     """A compiled question: its root ``Query`` (and, through it, every other node)."""
 
     root: Query
-    notes: tuple[str, ...] = field(default=())
 
     def __str__(self) -> str:
         return str(self.root)
@@ -225,7 +223,6 @@ def _scan(clause: Clause, a: Analysis, tz: str, *, anchor: bool = False) -> Scan
         light=clause.light,
         missing=tuple(clause.missing),
         ignored=tuple(clause.ignored),
-        clause="anchor" if anchor else "main",
         span=span,
         point=point,
         room_ids=frozenset(rooms),

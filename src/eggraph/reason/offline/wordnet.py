@@ -278,14 +278,7 @@ class WordNet:
                 best = key
         return (best[2], best[3]) if best is not None else None
 
-    def synonyms(self, word: str, pos: str, *, senses: int = 1) -> frozenset[str]:
-        """Return the other lemmas of the ``senses`` most frequent synsets of ``word``."""
-        out: set[str] = set()
-        for synset in self.synsets(word, pos)[:senses]:
-            out.update(synset.lemmas)
-        return frozenset(out - {word.lower().replace(" ", "_")})
-
-    def verb_specializations(self, verb: str, *, senses: int = 2, depth: int = 2) -> frozenset[str]:
+    def verb_specializations(self, verb: str, *, senses: int = 1, depth: int = 1) -> frozenset[str]:
         """Return the verbs that are ways of ``verb`` ("cut" → chop, slice, dice; "clean" →
         scrub, wipe): lemmas of its troponyms up to ``depth`` steps from its ``senses`` most
         frequent senses, plus the other lemmas of those senses — each only where the troponym
@@ -302,21 +295,6 @@ class WordNet:
             if dist < depth:
                 frontier.extend(
                     (self.synset(off, pos), dist + 1) for off, pos in synset.related("~")
-                )
-        return frozenset(out - {verb})
-
-    def verb_generalizations(self, verb: str, *, senses: int = 2, depth: int = 2) -> frozenset[str]:
-        """Return the verbs ``verb`` is a way of ("scrub" → clean, "rinse" → wash), up to ``depth``
-        hypernym steps from its ``senses`` most frequent senses, and their synonyms."""
-        out: set[str] = set()
-        frontier = [(s, 0) for s in self.synsets(verb, "v")[:senses]]
-        while frontier:
-            synset, dist = frontier.pop()
-            if dist > 0:
-                out.update(synset.lemmas)
-            if dist < depth:
-                frontier.extend(
-                    (self.synset(off, pos), dist + 1) for off, pos in synset.related("@")
                 )
         return frozenset(out - {verb})
 
