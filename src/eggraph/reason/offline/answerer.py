@@ -21,7 +21,7 @@ import re
 from collections import Counter
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field, replace
-from typing import Any
+from typing import Any, TypeVar
 
 from eggraph.clock import NS_PER_S, format_wall
 from eggraph.graph import EventGroundingGraph, EventNode, ObjectNode, SpatialEdge, View
@@ -118,6 +118,8 @@ class OfflineAnswerer:
             trace=tuple(solver.trace),
         )
 
+
+_T = TypeVar("_T")
 
 _BEING_SOMEWHERE = frozenset(
     [
@@ -253,6 +255,16 @@ class _Solver:
             return min(t.end, self.now)
         return self.now
 
+    def _asked_moment(self) -> int:
+        """Return now for a question in the present tense with no time of its own ("is it
+        still on the desk?"), else its moment."""
+        return self.now if self.a.present and self.a.time.point is None else self.moment()
+
+    def _only_being_somewhere(self) -> bool:
+        """Return whether the main clause's words say only that something is somewhere ("lie",
+        "sit", "store"): a question about the spatial layer, not about events."""
+        return all(c.alternatives[0][0] <= _BEING_SOMEWHERE for c in self.a.main.concepts)
+
     def window(self) -> tuple[int | None, int | None] | None:
         t = self.a.time
         if t.start is None and t.end is None:
@@ -322,15 +334,7 @@ class _Solver:
 
     def _relate(self, events: list[EventNode], node: Relate) -> list[EventNode]:
         """Evaluate a ``Relate``: keep the events before/after/during the anchor occasions."""
-        a = self.a
-        anchors = sorted(
-            (
-                self.graph.events[e]
-                for e in anchor_events(a, self.view, self.index)
-                if self.graph.events[e].start <= self.now
-            ),
-            key=lambda e: (e.start, e.id),
-        )
+        anchors = self._anchored()
         if not anchors:
             raise _UnanswerableError(
                 "the event the question refers to (before/after/while) is not in the graph"
@@ -344,11 +348,12 @@ class _Solver:
         if node.anchors.startswith("nth "):
             n = int(node.anchors.split()[1])
             occasions = _occasions(anchors)
-            if abs(n) > len(occasions):
+            picked = _nth(occasions, n)
+            if picked is None:
                 raise _UnanswerableError(
                     f"the question refers to occasion {n} of the anchor, but {len(occasions)} were observed"
                 )
-            chosen = [occasions[n - 1 if n > 0 else n]]
+            chosen = [picked]
         else:
             chosen = {"all": anchors, "first": anchors[:1], "last": anchors[-1:]}[node.anchors]
         anchor_set = {e.id for e in anchors}
@@ -379,6 +384,18 @@ class _Solver:
         self.chosen_anchor = chosen[-1]
         return sorted(kept.values(), key=lambda e: (e.start, e.id))
 
+    def _anchored(self, *, second: bool = False) -> list[EventNode]:
+        """Return the anchor clause's events up to now (or the closing clause's of "between X
+        and Y"), time-sorted."""
+        return sorted(
+            (
+                self.graph.events[e]
+                for e in anchor_events(self.a, self.view, self.index, second=second)
+                if self.graph.events[e].start <= self.now
+            ),
+            key=lambda e: (e.start, e.id),
+        )
+
     def _whenever(self, events: list[EventNode], anchors: list[EventNode]) -> list[EventNode]:
         """ "Each time X, did I Y?": the events of the main clause that follow an anchor
         occasion before the next one — all of them when every occasion was followed, none
@@ -392,7 +409,10 @@ class _Solver:
         for i, anchor in enumerate(occasions):
             until = occasions[i + 1].start if i + 1 < len(occasions) else self.now
             after = [e for e in events if e.id not in fence and anchor.start <= e.start <= until]
-            (kept.extend(after) if after else unmet.append(anchor))
+            if after:
+                kept.extend(after)
+            else:
+                unmet.append(anchor)
         self.trace.append(
             f"each of {len(occasions)} anchor occasions followed? "
             + ("yes" if not unmet else f"no: after {_ids(unmet)} nothing matched")
@@ -408,16 +428,7 @@ class _Solver:
         anchor ("between my two lunches"); the latest such pair when there are several."""
         opening = _occasions(anchors)
         if node.until is not None:
-            closing = _occasions(
-                sorted(
-                    (
-                        self.graph.events[e]
-                        for e in anchor_events(self.a, self.view, self.index, second=True)
-                        if self.graph.events[e].start <= self.now
-                    ),
-                    key=lambda e: (e.start, e.id),
-                )
-            )
+            closing = _occasions(self._anchored(second=True))
             self.trace.append(f"{node.until} -> closing events {_ids(closing)}")
         else:
             closing = opening[1:]
@@ -475,11 +486,12 @@ class _Solver:
         """
         n = self.a.nth or 1
         occasions = _occasions(events)
-        if abs(n) > len(occasions) or n == 0:
+        chosen = _nth(occasions, n)
+        if chosen is None:
             raise _UnanswerableError(
                 f"the question asks for occasion {n} but only {len(occasions)} were observed"
             )
-        return occasions[n - 1] if n > 0 else occasions[n]
+        return chosen
 
     def _run_around(self, event: EventNode, matching: list[EventNode]) -> list[EventNode]:
         """Return the run of matching events around ``event`` that follow one another with
@@ -696,11 +708,12 @@ class _Solver:
                 (min(graph.events[ev].start for ev in evs), o) for o, evs in used.items()
             )
             n = a.nth
-            if abs(n) > len(firsts):
+            nth = _nth(firsts, n)
+            if nth is None:
                 raise _UnanswerableError(
                     f"the question asks for object {n} in order of use but only {len(firsts)} were used"
                 )
-            chosen = [firsts[n - 1 if n > 0 else n][1]]
+            chosen = [nth[1]]
             r.because = f"object {n} in order of first use in events {_ids(events)}"
             return chosen
         if a.order is not None:
@@ -737,7 +750,7 @@ class _Solver:
         places = self.place_ids()
         if not places or a.anchor is not None or a.rank or a.order or a.nth:
             return None
-        if any(not (c.alternatives[0][0] <= _BEING_SOMEWHERE) for c in a.main.concepts):
+        if not self._only_being_somewhere():
             return None
         t = self.moment()
         graph = self.graph
@@ -843,16 +856,26 @@ class _Solver:
         """Return the support or containment edge of ``obj`` valid at ``t`` and its holder
         ("on" the counter, "in" the fridge): the place part of "where is X" (where = place +
         room). The latest-starting edge wins when several are open."""
-        graph = self.graph
-        valid = [
-            e
-            for e in graph.parent_edges(obj.id)
-            if e.parent in graph.objects and e.relation in ("on", "in") and e.valid_at(t)
-        ]
+        valid = [e for e in self._supports(obj.id) if e.valid_at(t)]
         if not valid:
             return None
         edge = max(valid, key=lambda e: (e.start, e.id))
-        return edge, graph.objects[edge.parent]
+        return edge, self.graph.objects[edge.parent]
+
+    def _supports(self, oid: int, until: int | None = None) -> list[SpatialEdge]:
+        """Return the support and containment edges of an object (relation "on"/"in", from
+        another object), those starting by ``until`` when given, oldest first."""
+        graph = self.graph
+        return sorted(
+            (
+                e
+                for e in graph.parent_edges(oid)
+                if e.parent in graph.objects
+                and e.relation in ("on", "in")
+                and (until is None or e.start <= until)
+            ),
+            key=lambda e: (e.start, e.id),
+        )
 
     def _place_of(self, edge: SpatialEdge, holder: ObjectNode, t: int) -> str:
         """Return "in the pot on the dresser": the support, and what it rests on in turn (one
@@ -1027,19 +1050,15 @@ class _Solver:
             or a.target is None
             or a.target.generic
             or a.anchor is not None
-            or any(not (c.alternatives[0][0] <= _BEING_SOMEWHERE) for c in a.main.concepts)
+            or not self._only_being_somewhere()
         ):
             return False
         graph = self.graph
         for oid in sorted(self.target_ids()):
-            edges = [
-                e
-                for e in graph.parent_edges(oid)
-                if e.parent in graph.objects and e.relation in ("on", "in") and e.start <= self.now
-            ]
+            edges = self._supports(oid, self.now)
             if not edges:
                 continue
-            t = self.now if a.present and a.time.point is None else self.moment()
+            t = self._asked_moment()
             if a.time.ever:
                 hits = [e for e in edges if e.parent in places]
             else:
@@ -1293,7 +1312,7 @@ class _Solver:
         if (
             not (a.stranded in _RESTING or _RESTS_ON.search(a.question.lower()))
             or not a.copula
-            or any(not (c.alternatives[0][0] <= _BEING_SOMEWHERE) for c in a.main.concepts)
+            or not self._only_being_somewhere()
             or a.target is None
             or a.target.generic
         ):
@@ -1302,7 +1321,7 @@ class _Solver:
         if len(targets) != 1:
             return None
         obj = self.graph.objects[next(iter(targets))]
-        t = self.now if a.present and a.time.point is None else self.moment()
+        t = self._asked_moment()
         support = self.support_at(obj, t)
         if support is None:
             return None
@@ -1353,11 +1372,7 @@ class _Solver:
             for e in self.graph.parent_edges(obj.id)
             if e.parent in self.graph.rooms and e.start <= limit
         )
-        supports = sorted(
-            e.start
-            for e in self.graph.parent_edges(obj.id)
-            if e.parent in self.graph.objects and e.relation in ("on", "in") and e.start <= limit
-        )
+        supports = [e.start for e in self._supports(obj.id, limit)]
         moves = [starts[-1] for starts in (rooms, supports) if len(starts) > 1]
         return max(moves) - 1 if moves else limit
 
@@ -1537,8 +1552,9 @@ class _Solver:
         if a.rank is not None:
             best = max if a.rank == "most" else min
             return best(spans, key=lambda s: s[1] - s[0])
-        if a.nth is not None and abs(a.nth) <= len(spans):
-            return spans[a.nth - 1] if a.nth > 0 else spans[a.nth]
+        nth = _nth(spans, a.nth) if a.nth is not None else None
+        if nth is not None:
+            return nth
         return spans[0] if a.order == "first" else spans[-1]
 
     def support_spans(self) -> tuple[ObjectNode, list[SpatialEdge]] | None:
@@ -1551,14 +1567,7 @@ class _Solver:
         if not places or a.target is None or a.target.generic or a.relation is not None:
             return None
         for oid in sorted(self.target_ids()):
-            edges = sorted(
-                (
-                    e
-                    for e in self.graph.parent_edges(oid)
-                    if e.parent in places and e.relation in ("on", "in") and e.start <= self.now
-                ),
-                key=lambda e: (e.start, e.id),
-            )
+            edges = [e for e in self._supports(oid, self.now) if e.parent in places]
             if edges:
                 return self.graph.objects[oid], edges
         return None
@@ -1918,8 +1927,7 @@ def _cite(event: EventNode, tz: str) -> str:
 
 
 def _ids(events: Sequence[EventNode]) -> str:
-    ids = [str(e.id) for e in events]
-    return ", ".join(ids[:8]) + (f" and {len(ids) - 8} more" if len(ids) > 8 else "")
+    return _short([e.id for e in events])
 
 
 def _shown(r: _Result, tz: str) -> str:
@@ -1980,6 +1988,13 @@ def _room_containing(
     if not graph.rooms:
         return None
     return min(graph.rooms.values(), key=lambda rm: math.dist(rm.position[:2], position[:2])).id
+
+
+def _nth(items: Sequence[_T], n: int) -> _T | None:
+    """Return the n-th item (1-based; -1 the last, -2 the one before), or None past the ends."""
+    if n == 0 or abs(n) > len(items):
+        return None
+    return items[n - 1] if n > 0 else items[n]
 
 
 def _occasions(events: Sequence[EventNode]) -> list[EventNode]:
