@@ -589,7 +589,7 @@ class Analyzer:
         analysis.definite = _definite_activity(tokens, main_idx, main)
         analysis.stranded = _stranded(tokens, used)
         if analysis.stranded is None and re.search(
-            r"\b(?:what|which)\b.*\b(?:was|were|is|are|got)\s+used\s+(?:to|for)\b", norm
+            r"\bwhat\s+(?:was|is|got)\s+used\s+to\b", norm
         ):
             analysis.stranded = "with"  # "what was used to dry the dog?": the instrument
         if focus_info.get("seen"):

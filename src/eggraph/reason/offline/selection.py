@@ -284,4 +284,4 @@ def role_objects(
                 by_preposition.setdefault(edge.node, []).append(ev)
             if singles_out and edge.role and index.text_matches(clause.concepts, edge.role) > 0:
                 fitting.setdefault(edge.node, []).append(ev)
-    return by_preposition or by_place or fitting or anyrole
+    return by_preposition or fitting or by_place or anyrole
