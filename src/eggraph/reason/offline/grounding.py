@@ -370,11 +370,10 @@ class GraphIndex:
             words = name_key(object_class)
             if not words:
                 continue
-            found: dict[str, int] = {}
+            found: set[str] = set()
             for noun in dict.fromkeys(("_".join(words), words[-1])):
-                for lemma, dist in self.wordnet.categories(noun).items():
-                    found[lemma] = min(found.get(lemma, dist), dist)
-            for lemma in found:
+                found |= self.wordnet.categories(noun).keys()
+            for lemma in sorted(found):
                 key = name_key(lemma.replace("_", " ").replace("-", " "))
                 if not key or key in exact or key == words:
                     continue

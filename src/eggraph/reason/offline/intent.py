@@ -588,9 +588,7 @@ class Analyzer:
         analysis.change = _state_change(tokens, main_idx, copular=_copular(body, analysis))
         analysis.definite = _definite_activity(tokens, main_idx, main)
         analysis.stranded = _stranded(tokens, used)
-        if analysis.stranded is None and re.search(
-            r"\bwhat\s+(?:was|is|got)\s+used\s+to\b", norm
-        ):
+        if analysis.stranded is None and re.search(r"\bwhat\s+(?:was|is|got)\s+used\s+to\b", norm):
             analysis.stranded = "with"  # "what was used to dry the dog?": the instrument
         if focus_info.get("seen"):
             analysis.seen = True
@@ -870,6 +868,7 @@ class Analyzer:
                 }
                 candidates = in_rooms or candidates
             text = " ".join(t.text for t in tokens[first : last + 1])
+            preposition = _preposition_before(tokens, first)
             clause.mentions.append(
                 Mention(
                     text,
@@ -880,8 +879,8 @@ class Analyzer:
                     last,
                     frozenset(rooms),
                     conflicted,
-                    _preposition_before(tokens, first) is not None,
-                    _preposition_before(tokens, first),
+                    preposition is not None,
+                    preposition,
                 )
             )
             taken.update(window)
@@ -912,25 +911,16 @@ class Analyzer:
                 a.rank, a.rank_by = "most", "duration"
             elif word in ("shortest",):
                 a.rank, a.rank_by = "least", "duration"
-            elif word in _ORDINALS and not (pos > 0 and texts[pos - 1].isdigit()):
-                n = _ORDINALS[word]
-                after = texts[pos + 1 : pos + 3]
-                from_end = bool(_FROM_END & set(after)) or "end" in after
-                a.nth = -n if from_end else n
-                if from_end:
+            elif (n := _ordinal_at(texts, pos)) is not None:
+                a.nth = n
+                if n < 0:
                     a.order = None
-            elif word == "penultimate":
-                a.nth = -2
             elif word in _ORDER_FIRST and a.order is None:
                 a.order = "first"
             elif word in _ORDER_LAST and a.order is None and a.nth is None:
                 a.order = "last"
-            every_day = word in ("every", "each") and nxt in (
-                "day",
-                "single",
-                "morning",
-                "afternoon",
-            )
+            # ("every morning" is read with its part of the day in ``analyze``)
+            every_day = word in ("every", "each") and nxt in ("day", "single")
             if every_day or word == "daily" or (word == "all" and nxt == "days"):
                 a.every = "day"
             elif word == "always" or (word in ("every", "each") and nxt in ("time", "occasion")):
@@ -1032,12 +1022,26 @@ class Analyzer:
             a.focus = Focus.STATE
 
 
+def _ordinal_at(texts: list[str], pos: int) -> int | None:
+    """Return the ordinal the word at ``pos`` names, negative from the end ("second" → 2,
+    "second to last" / "second from the end" → -2, "penultimate" → -2), or None ("30 seconds"
+    is a duration)."""
+    word = texts[pos]
+    if word == "penultimate":
+        return -2
+    if word not in _ORDINALS or (pos > 0 and texts[pos - 1].isdigit()):
+        return None
+    after = texts[pos + 1 : pos + 3]
+    n = _ORDINALS[word]
+    return -n if _FROM_END & set(after) or "end" in after else n
+
+
 def _ordinal_in(texts: list[str]) -> int | None:
     """Return the ordinal a clause names ("the second time", "for the last time" → -1), if any."""
     for pos, word in enumerate(texts):
-        if word in _ORDINALS and not (pos > 0 and texts[pos - 1].isdigit()):
-            n = _ORDINALS[word]
-            return -n if _FROM_END & set(texts[pos + 1 : pos + 3]) else n
+        n = _ordinal_at(texts, pos)
+        if n is not None:
+            return n
         if word in _ORDER_FIRST:
             return 1
     return None
