@@ -20,7 +20,7 @@ from eggraph.reason.offline.grounding import GraphIndex
 from eggraph.reason.offline.intent import Analysis, Focus
 from eggraph.reason.offline.program import Relate, Scan
 from eggraph.reason.offline.selection import (
-    anchor_events,
+    all_anchor_events,
     best_candidates,
     involves,
     is_static,
@@ -54,9 +54,7 @@ class OfflinePlanner:
         window = time_window(main, index.longest_event) if main is not None else None
         relate = program.source
         if isinstance(relate, Relate):
-            anchors = anchor_events(analysis, graph.view(), index) | anchor_events(
-                analysis, graph.view(), index, second=True
-            )
+            anchors = all_anchor_events(analysis, graph.view(), index)
             if anchors:
                 lo = min(graph.events[e].start for e in anchors)
                 hi = max(graph.events[e].end for e in anchors)
@@ -99,7 +97,7 @@ class OfflinePlanner:
             return frozenset(), frozenset()  # answered from the spatial layer alone
         anchors: set[int] = set()
         if a.anchor is not None:
-            anchors = anchor_events(a, view, index) | anchor_events(a, view, index, second=True)
+            anchors = all_anchor_events(a, view, index)
             if not anchors:
                 # "after X" when X never happened: nothing qualifies
                 return frozenset(), frozenset()

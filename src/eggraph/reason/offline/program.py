@@ -17,8 +17,10 @@ and its inputs —
   with its modifiers (quantifier, negation, total, the role of a stranded preposition).
 
 ``str(program)`` prints the tree (``egg ask --explain``); the answerer evaluates it node by node
-(``answerer._Solver.evaluate``) and records each node's result ids in a trace, so an answer can
-be followed from the question to the records it rests on.
+(``answerer._Solver``: ``solve`` runs the query's projection, which evaluates the event node
+through ``events``, a ``Choose`` through ``pick_event`` and the target through ``one_object``)
+and records each node's result ids in a trace, so an answer can be followed from the question
+to the records it rests on.
 """
 
 from __future__ import annotations

@@ -185,6 +185,11 @@ def anchor_events(a: Analysis, view: View, index: GraphIndex, *, second: bool = 
     return set(found) if (clause.concepts or clause.mentions or clause.rooms) else set()
 
 
+def all_anchor_events(a: Analysis, view: View, index: GraphIndex) -> set[int]:
+    """Return the events of both anchor clauses ("between X and Y" has two; others one)."""
+    return anchor_events(a, view, index) | anchor_events(a, view, index, second=True)
+
+
 _PLACEMENT = frozenset(
     [
         "put",
