@@ -70,8 +70,9 @@ _CLOCK = (
 _CLOCK_RE = re.compile(r"\b" + _CLOCK + r"\b")
 _BARE_HOUR = r"(\d{1,2}(?::\d{2}(?::\d{2})?)?)(?:\s*(am|pm))?"
 
-# A part of the day: (start hour, end hour), end may pass midnight (24+).
-_PARTS: dict[str, tuple[float, float]] = {
+# A part of the day: (start hour, end hour), end may pass midnight (24+); also read for "every
+# morning" (``intent``).
+PARTS_OF_DAY: dict[str, tuple[float, float]] = {
     "morning": (5, 12),
     "afternoon": (12, 18),
     "evening": (18, 24),
@@ -181,10 +182,6 @@ def _bare_minutes(text: str, ampm: str | None) -> float:
     minute = parts[1] if len(parts) > 1 else 0
     second = parts[2] if len(parts) > 2 else 0
     return hour * 60 + minute + second / 60
-
-
-PARTS_OF_DAY = _PARTS
-"""The hours (start, end; end may pass midnight) of each part of the day, for "every morning"."""
 
 
 def parse_time(text: str, now: int, tz: str) -> TimeExpr:
@@ -347,7 +344,7 @@ def parse_time(text: str, now: int, tz: str) -> TimeExpr:
         if clock is not None:
             minutes = clock
         elif m.group(13):
-            minutes = _PARTS[m.group(13)][0 if upper else 1] * 60.0
+            minutes = PARTS_OF_DAY[m.group(13)][0 if upper else 1] * 60.0
         else:
             minutes = _afternoon_guess(int(m.group(14))) * 60.0
         if upper:
@@ -363,7 +360,7 @@ def parse_time(text: str, now: int, tz: str) -> TimeExpr:
     ):
         if m.group(1) == "this":
             set_days(today, today + timedelta(days=1))
-        lo_h, hi_h = _PARTS[m.group(3)]
+        lo_h, hi_h = PARTS_OF_DAY[m.group(3)]
         if m.group(2) is not None:
             # "early" / "mid" / "late": the first, middle or last half of the part
             quarter = (hi_h - lo_h) / 4
