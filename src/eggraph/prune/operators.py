@@ -157,9 +157,9 @@ def robot_prune(view: View, robots: Iterable[str]) -> View:
     (``eggraph.graph.ROBOT``: set for events ingested through a store); N^S* = N^S' — which
     robot saw what restricts what happened, not the world it happened in. O(|N^E'|).
 
-    For a fleet's questions that name a robot ("what did r2 see in the kitchen?"): a planner
-    reads the robot and prunes with this first. TODO(reasoner owner): read robot names in the
-    offline planner's question programs and apply this before stage 1.
+    For a fleet's questions that name a robot ("what did r2 see in the kitchen?"):
+    ``Memory.ask`` reads the names (``eggraph.reason.robots``) and ``plan_and_prune`` applies
+    this to G^(1) and to G_Q.
     """
     wanted = set(robots)
     graph = view.graph

@@ -15,7 +15,7 @@ objects instead of only E*_Q (``reference_merge=True``).
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Protocol
 
 from eggraph.graph import EventGroundingGraph, View
@@ -26,6 +26,7 @@ from eggraph.prune.operators import (
     history_expand,
     location_prune,
     object_prune,
+    robot_prune,
     time_prune,
 )
 
@@ -175,10 +176,22 @@ def plan_and_prune(
     planner: Planner,
     now: int,
     options: StagedOptions | None = None,
+    *,
+    robots: frozenset[str] | None = None,
 ) -> StagedResult:
-    """Run the planner's two selection stages and the three pruning stages for ``question``."""
+    """Run the planner's two selection stages and the three pruning stages for ``question``.
+
+    ``robots`` (a fleet's question that names robots) keeps only their events, with F^R
+    (``robot_prune``) applied to G^(1) before stage 2 and again to G_Q, since F^H brings back
+    every event of the chosen objects whoever saw it.
+    """
     window, rooms = planner.stage1(question, graph, now)
     g1 = stage1_prune(graph, window, rooms, options)
+    if robots:
+        g1 = robot_prune(g1, robots)
     objects, events = planner.stage2(question, graph, g1, now)
     selection = Selection(window, rooms, frozenset(objects), frozenset(events))
-    return staged_prune(graph, selection, options, stage1=g1)
+    result = staged_prune(graph, selection, options, stage1=g1)
+    if not robots:
+        return result
+    return replace(result, view=robot_prune(result.view, robots))

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import logging
 from collections.abc import Callable
+from dataclasses import replace
 from datetime import datetime
 from pathlib import Path
 from time import time_ns
@@ -19,10 +20,11 @@ from typing import TYPE_CHECKING, Any
 
 from eggraph.clock import coerce_time
 from eggraph.errors import EggError
-from eggraph.graph import EventGroundingGraph
+from eggraph.graph import EventGroundingGraph, View
 from eggraph.prune import Planner, StagedOptions, StagedResult, plan_and_prune
 from eggraph.reason.base import Answer, Answerer, Modality
 from eggraph.reason.registry import REASONERS, Reasoner, get_reasoner, register_reasoner
+from eggraph.reason.robots import read_robots, robot_ids
 
 if TYPE_CHECKING:
     from eggraph.store.memory import StoredMemory
@@ -116,14 +118,44 @@ class Memory:
             if not question or not question.strip():
                 return Answer.unknown(wanted, "empty question")
             moment = self.now_of(now)
-            result = plan_and_prune(self.graph, question, self.planner, moment, self.options)
+            robots, question = read_robots(question, robot_ids(self.graph))
+            result = plan_and_prune(
+                self.graph, question, self.planner, moment, self.options, robots=robots
+            )
             self.last_result = result
-            return self.answerer.answer(question, wanted, result.view, moment)
+            answer = self.answerer.answer(question, wanted, result.view, moment)
+            return _scoped(answer, robots, result.view) if robots else answer
         except EggError as err:
             return Answer.unknown(wanted, err.one_line())
         except Exception as err:
             log.exception("answering %r failed", question)
             return Answer.unknown(wanted, f"internal error: {type(err).__name__}: {err}")
+
+
+def _scoped(answer: Answer, robots: frozenset[str], view: View) -> Answer:
+    """Return a robot-scoped question's answer, saying which robots' events it rests on.
+
+    Positions, supports, states and rooms are the fleet's shared world, not tagged by robot: an
+    answer read from them (where an object was, what a room holds) or resting on none of the
+    named robots' events may come from another robot's sighting, so it is not given with more
+    than ``_UNSCOPED``.
+    """
+    names = ", ".join(sorted(robots))
+    projection = answer.program.partition("(")[0]
+    shared = projection in _SHARED_WORLD or answer.modality is Modality.POSITION
+    if answer.confidence > 0 and (shared or view.events.isdisjoint(answer.evidence)):
+        return replace(
+            answer,
+            confidence=min(answer.confidence, _UNSCOPED),
+            explanation=f"from the fleet's shared map, not only what {names} saw: "
+            + answer.explanation,
+        )
+    return replace(answer, explanation=f"only events seen by {names}: " + answer.explanation)
+
+
+_UNSCOPED = 0.5
+_SHARED_WORLD = frozenset({"location", "state", "appearance"})
+"""Projections of a question program that read the shared world rather than events."""
 
 
 def _default_detector() -> Callable[[str], Modality]:
