@@ -26,7 +26,9 @@ FLEET = frozenset({"r1", "r2", "spot"})
         ("How many cups did I use on day 2?", set(), "How many cups did I use on day 2?"),
     ],
 )
-def test_robot_names_are_read_and_spoken_to(question: str, robots: set[str], rewritten: str) -> None:
+def test_robot_names_are_read_and_spoken_to(
+    question: str, robots: set[str], rewritten: str
+) -> None:
     assert read_robots(question, FLEET) == (frozenset(robots), rewritten)
 
 

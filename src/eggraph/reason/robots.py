@@ -93,7 +93,9 @@ def read_robots(question: str, ids: frozenset[str]) -> tuple[frozenset[str], str
     for rid in sorted(ids, key=len, reverse=True):
         if rid in named or rid.lower() in _GENERIC:
             continue  # the default id "robot" is how people address any robot, not a name
-        pattern = re.compile(rf"(?<![\w-])(?:the\s+robot\s+)?{re.escape(rid)}(?![\w-])(?:'s)?", re.I)
+        pattern = re.compile(
+            rf"(?<![\w-])(?:the\s+robot\s+)?{re.escape(rid)}(?![\w-])(?:'s)?", re.I
+        )
         text, n = pattern.subn(lambda m: _you(m.group(0)), text)
         if n:
             named.add(rid)

@@ -29,7 +29,7 @@ from eggraph.reason.base import Answer, Modality, unknown_value
 from eggraph.reason.offline.engine import OfflineEngine
 from eggraph.reason.offline.grounding import Concept, GraphIndex
 from eggraph.reason.offline.intent import MOTION, Analysis, Focus
-from eggraph.reason.offline.lexicon import COLOURS, MATERIALS, PATTERNS
+from eggraph.reason.offline.lexicon import COLOURS, MATERIALS, PATTERNS, STATE_WORDS
 from eggraph.reason.offline.program import Choose, Program, Relate, Scan, compile_program
 from eggraph.reason.offline.selection import (
     anchor_events,
@@ -155,6 +155,8 @@ _STEP_GAP_NS = 120 * NS_PER_S
 _FEW = 3
 """More objects than this answering a question about one role is a list, not an answer."""
 _ABSENCE = 0.75
+_ROOM_FOR_PLACE = 0.6
+"""A yes/no about a place answered only from the room it is in: the place was not checked."""
 """Confidence of a "no" that rests on no matching event having been observed."""
 _COUNTED = 0.7
 """Confidence of a count of occasions: one differently worded caption changes it."""
@@ -259,6 +261,12 @@ class _Solver:
         """Return now for a question in the present tense with no time of its own ("is it
         still on the desk?"), else its moment."""
         return self.now if self.a.present and self.a.time.point is None else self.moment()
+
+    def _only_the_state(self) -> bool:
+        """Return whether the main clause's words only name the state asked about ("open",
+        "left on"), so that the object's state log answers, not its events."""
+        words = STATE_WORDS | _BEING_SOMEWHERE | {"still", "switch", "turn"}
+        return all(c.alternatives[0][0] <= words for c in self.a.main.concepts)
 
     def _only_being_somewhere(self) -> bool:
         """Return whether the main clause's words say only that something is somewhere ("lie",
@@ -959,8 +967,19 @@ class _Solver:
         ):
             self.every_time(r)
             return
-        if a.state is not None and target is not None and not a.main.concepts:
-            obj = self.one_object(r)
+        if (
+            a.state is not None
+            and target is not None
+            and (not a.main.concepts or (a.present and self._only_the_state()))
+        ):
+            # "is the window open right now?": the state log at that moment, not the event
+            # that once opened it
+            targets = self.target_ids()
+            if len(targets) == 1 and a.main.concepts:
+                obj = graph.objects[next(iter(targets))]  # its state words choose no occasion
+                self.trace.append(f"target -> {obj.name} (node {obj.id})")
+            else:
+                obj = self.one_object(r)
             state = _state_at(obj, self.moment())
             if state is not None:
                 r.boolean = (state.lower() == a.state) != a.negated
@@ -1010,6 +1029,11 @@ class _Solver:
                 f"{target.text} {'was' if r.boolean != a.negated else 'was not'} in "
                 f"{self._room_names(rooms)} at the time asked about"
             )
+            if self.place_ids() - self.target_ids():
+                # "still on the wooden table in the office?" with no support edge to check the
+                # table: the room alone does not answer for the place
+                r.confidence = min(r.confidence, _ROOM_FOR_PLACE)
+                r.because += ", but not on what it rested"
             return
         events = self.events()
         if a.focus is Focus.YESNO and a.rank is not None and target is not None:
@@ -1099,6 +1123,10 @@ class _Solver:
             if not missed
             else f"no matching event on {', '.join(missed)}"
         )
+        if not events:
+            # not one day matched: likelier the words than the days (an activity captioned
+            # otherwise), so the "no" rests on absence alone
+            r.confidence = min(r.confidence, _ABSENCE)
 
     def every_time(self, r: _Result) -> None:
         """Answer "did I always use X when ...?" / "were all my calls in the office?": every
@@ -1433,6 +1461,21 @@ class _Solver:
             r.nodes_used.append(obj.id)
             r.because = f"{obj.name} (node {obj.id}) was {'first' if a.order == 'first' else 'last'} observed at {self._wall(t)}"
             return
+        # a place the question names ("on the white table in the corridor") is more specific
+        # than its room
+        held = self.support_spans() if a.focus is Focus.INTERVAL else None
+        if held is not None:
+            obj, edges = held
+            edge = edges[0] if a.order == "first" else edges[-1]
+            end = edge.end if edge.end is not None else self.now
+            r.time, r.interval = edge.start, (edge.start, end)
+            r.nodes_used += [obj.id, edge.parent]
+            r.edges_used.append(edge.id)
+            r.because = f"spatial edge {edge.id}: {obj.name} {edge.relation} {self.graph.objects[edge.parent].name} from {self._wall(edge.start)} to {self._wall(end)}"
+            self.trace.append(
+                f"support edges of {obj.name} -> {', '.join(str(e.id) for e in edges)}"
+            )
+            return
         if self.predicate_rooms and target is not None:
             obj = self.one_object(r)
             rooms = asked_rooms(a)
@@ -1448,19 +1491,6 @@ class _Solver:
             r.edges_used.append(edge.id)
             r.nodes_used += [obj.id, edge.parent]
             r.because = f"spatial edge {edge.id} puts {obj.name} in {self.graph.rooms[edge.parent].name} from {self._wall(edge.start)}"
-            return
-        held = self.support_spans() if a.focus is Focus.INTERVAL else None
-        if held is not None:
-            obj, edges = held
-            edge = edges[0] if a.order == "first" else edges[-1]
-            end = edge.end if edge.end is not None else self.now
-            r.time, r.interval = edge.start, (edge.start, end)
-            r.nodes_used += [obj.id, edge.parent]
-            r.edges_used.append(edge.id)
-            r.because = f"spatial edge {edge.id}: {obj.name} {edge.relation} {self.graph.objects[edge.parent].name} from {self._wall(edge.start)} to {self._wall(end)}"
-            self.trace.append(
-                f"support edges of {obj.name} -> {', '.join(str(e.id) for e in edges)}"
-            )
             return
         found = self.state_spans() if a.focus is Focus.INTERVAL and a.relation is None else None
         if found is not None:

@@ -258,6 +258,16 @@ class GraphIndex:
             len(graph.spatial_edges),
         )
 
+    def object_words(self, oid: int) -> frozenset[str]:
+        """Return the nouns a caption may call an object by: its class and the words of its
+        name, less colours and materials (which other objects share)."""
+        entry = self.objects.get(oid)
+        obj = self.graph.objects.get(oid)
+        if entry is None or obj is None:
+            return frozenset()
+        words = text_lemmas(obj.object_class) | entry.name_words
+        return frozenset(w for w in words if w not in COLOURS and w not in MATERIALS)
+
     def stale(self, graph: EventGroundingGraph) -> bool:
         """Return whether ``graph`` is not the graph this index was built from, as it is now."""
         return self._signature(graph) != self.signature

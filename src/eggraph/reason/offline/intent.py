@@ -222,6 +222,14 @@ _RANK_WORDS = frozenset(["longest", "shortest", "fewest", "least", "most"])
 _QUANTIFIERS = frozenset(["every", "each", "always", "daily", "both", "all", "single"])
 """Quantifier words: they say how many occasions must hold, not what happened."""
 _TOTAL_WORDS = frozenset(["total", "altogether", "overall", "combined", "spend", "spent", "sum"])
+_SUMMING = (
+    frozenset(["add", "sum", "tally", "tot", "count", "put"]),
+    frozenset(["up", "together"]),
+)
+"""Verb + particle that ask for a total: "added together", "adding up", "summed up"."""
+_PERSON_SUBJECTS = frozenset(
+    ["i", "we", "you", "someone", "somebody", "anyone", "anybody", "person", "he", "she", "they"]
+)
 _POSITION_WORDS = frozenset(
     ["position", "coordinate", "coordinates", "xyz", "exact", "exactly", "precise", "precisely"]
 )
@@ -285,24 +293,31 @@ _FOCUS_NOUNS = frozenset(
 _TIME_META = frozenset(["start", "begin", "end", "finish", "stop", "last"])
 """Verbs about an occasion's time, not its content: "when did the call start", "how long did it take"."""
 _TIME_FOCI = frozenset({"time", "interval", "duration", "since"})
-MOTION = frozenset(
-    [
-        "arrive",
-        "come",
-        "enter",
-        "reach",
-        "get",
-        "go",
-        "move",
-        "end",
-        "land",
-        "appear",
-        "bring",
-        "return",
-        "stay",
-        "remain",
-        "be",
-    ]
+POSTURE = frozenset(
+    ["stand", "sit", "lie", "rest", "hang", "wait", "locate", "position", "situate", "park"]
+)
+"""Verbs that say only where a thing or the robot was ("parked in the hall", "lying on the bed")."""
+MOTION = (
+    frozenset(
+        [
+            "arrive",
+            "come",
+            "enter",
+            "reach",
+            "get",
+            "go",
+            "move",
+            "end",
+            "land",
+            "appear",
+            "bring",
+            "return",
+            "stay",
+            "remain",
+            "be",
+        ]
+    )
+    | POSTURE
 )
 """Verbs that, with an object and a room, say only that the object came to be in the room."""
 _PHRASAL: dict[tuple[str, str], tuple[str, ...]] = {
@@ -510,7 +525,14 @@ class Analyzer:
         ):
             # "how long did it take to ...", "how long did the tea take?": time, not taking
             drop = drop | {"take"}
-        main = self._clause(tokens, main_idx, drop)
+        main_drop = drop
+        if focus in (Focus.LOCATION, Focus.ROOM) and not any(
+            tokens[i].text in _PERSON_SUBJECTS - {"you"} for i in main_idx
+        ):
+            main_drop = (
+                drop | POSTURE
+            )  # "where was the robot standing", "where is the vase sitting"
+        main = self._clause(tokens, main_idx, main_drop)
         anchor = None
         if anchor_range is not None:
             anchor_idx = [i for i in range(*anchor_range) if not used[i]]
@@ -585,7 +607,10 @@ class Analyzer:
         elif relation == "whenever":
             # "whenever I typed, was it on the desk?": a state during each occasion
             analysis.relation = "during"
-        analysis.change = _state_change(tokens, main_idx, copular=_copular(body, analysis))
+        copular = _copular(body, analysis)
+        analysis.change = _state_change(tokens, main_idx, copular=copular)
+        if focus is Focus.YESNO and copular == "present":
+            analysis.present = True  # "is the window open right now?"
         analysis.definite = _definite_activity(tokens, main_idx, main)
         analysis.stranded = _stranded(tokens, used)
         if analysis.stranded is None and re.search(r"\bwhat\s+(?:was|is|got)\s+used\s+to\b", norm):
@@ -668,6 +693,10 @@ class Analyzer:
             ):
                 continue
             nxt = tokens[i + 1].text if i + 1 < len(tokens) else ""
+            if _sums(tokens, i):
+                continue  # "added together", and its particle after it
+            if tok.text in ("over", "throughout", "across") and nxt in _WH:
+                continue  # "over what time span": the question's own preposition
             if (lem, nxt) in _PHRASAL:
                 # "leaving with something" is taking it away; "get rid of" is throwing away
                 for part in _PHRASAL[(lem, nxt)]:
@@ -802,6 +831,17 @@ class Analyzer:
                     and not (_after_determiner(tokens, i, index))
                 ):
                     continue  # "can" in "where can I find" is not a watering can
+                if (
+                    size == 1
+                    and (
+                        (tokens[i].text.endswith("ed") and tokens[i].lemma != tokens[i].text)
+                        or (i > 0 and tokens[i - 1].text in _PERSON_SUBJECTS)
+                    )
+                    and not _after_determiner(tokens, i, index)
+                ):
+                    # "the eggs were fried", "dished up", "did somebody fry the eggs": a verb,
+                    # not the fries or a dish
+                    continue
                 found = index.match_object_key(key)
                 if (
                     not found
@@ -931,7 +971,7 @@ class Analyzer:
                 a.negated = True
         if a.rank is not None and ({"time", "long"} & set(texts)) and a.focus is not Focus.TIME:
             a.rank_by = "duration"
-        a.total = bool(_TOTAL_WORDS & words)
+        a.total = bool(_TOTAL_WORDS & words) or any(_sums(tokens, i) for i in idx)
         a.seen = bool(_SEEN_WORDS & words)
         for k, i in enumerate(idx):
             nxt = tokens[idx[k + 1]].text if k + 1 < len(idx) else ""
@@ -1092,6 +1132,15 @@ def _definite_activity(tokens: list[Token], idx: list[int], clause: Clause) -> b
         and tokens[i - 1].text in ("the", "that", "this")
         for i in idx
     )
+
+
+def _sums(tokens: list[Token], i: int) -> bool:
+    """Return whether token ``i`` is part of a summing phrase ("added together", "adding up")."""
+    verbs, particles = _SUMMING
+    lem = tokens[i].lemma
+    nxt = tokens[i + 1].text if i + 1 < len(tokens) else ""
+    before = tokens[i - 1].lemma if i > 0 else ""
+    return (lem in verbs and nxt in particles) or (tokens[i].text in particles and before in verbs)
 
 
 def _perfect(tokens: list[Token], i: int) -> bool:
@@ -1439,10 +1488,10 @@ def _focus_of(words: list[str], lemmas: list[str], info: dict[str, object]) -> F
     if head == "time" and ({"spend", "spent", "total", "take", "took"} & set(rest)):
         return Focus.DURATION
     if head in ("time", "hour", "date", "day", "moment") or rest_text.startswith(" exact time "):
-        if " period " in rest_text or " interval " in rest_text:
-            return Focus.INTERVAL
+        if any(f" {w} " in rest_text for w in ("period", "interval", "span", "stretch", "range")):
+            return Focus.INTERVAL  # "what time span", "what span of time"
         return Focus.TIME
-    if head in ("period", "interval", "timespan", "span", "window", "times"):
+    if head in ("period", "interval", "timespan", "span", "stretch", "window", "times"):
         return Focus.INTERVAL if head != "times" else Focus.TIME
     if head in ("duration",) or " duration " in rest_text:
         return Focus.DURATION
@@ -1505,6 +1554,7 @@ _FRAGMENT_FOCI: dict[str, Focus] = {
     "span": Focus.INTERVAL,
     "timespan": Focus.INTERVAL,
     "timeframe": Focus.INTERVAL,
+    "stretch": Focus.INTERVAL,
     "colour": Focus.APPEARANCE,
     "color": Focus.APPEARANCE,
     "material": Focus.APPEARANCE,

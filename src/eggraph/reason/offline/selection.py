@@ -238,6 +238,42 @@ the onion with?" asks for the object whose role is "with" or "instrument" (actio
 annotations), "what did it come from?" for the "source"."""
 
 
+_SUMMARY_PREPOSITIONS: dict[str, tuple[str, ...]] = {
+    "with": ("with", "using"),
+    "using": ("with", "using"),
+    "from": ("from", "out of", "off"),
+    "into": ("into", "in", "inside"),
+    "in": ("in", "into", "inside"),
+    "to": ("to", "into", "onto"),
+    "onto": ("onto", "on"),
+    "on": ("on", "onto"),
+}
+"""How a caption says the preposition a question strands: "fried eggs in the black pan"."""
+_PHRASE_WORDS = 4
+"""Words after a caption's preposition that may name its object ("in the big black pan")."""
+
+
+def _after_preposition(summary: str, preposition: str, activity: frozenset[str]) -> frozenset[str]:
+    """Return the lemmas of the few words after the caption's way of saying ``preposition``
+    — the first one after the activity's words when the caption holds them ("boils water in
+    the kettle and makes tea in the mug": the kettle): where its object is named when the
+    annotation gives no role."""
+    words = summary.lower().replace(",", " ").replace(".", " ").split()
+    start = next((k for k, w in enumerate(words) if text_lemmas(w) & activity), None)
+    found: list[tuple[int, frozenset[str]]] = []
+    for form in _SUMMARY_PREPOSITIONS.get(preposition, (preposition,)):
+        parts = form.split()
+        for k in range(len(words) - len(parts) + 1):
+            if words[k : k + len(parts)] == parts:
+                after = words[k + len(parts) : k + len(parts) + _PHRASE_WORDS]
+                found.append((k, text_lemmas(" ".join(after))))
+    if start is not None:
+        later = sorted(f for f in found if f[0] > start)
+        if later:
+            return later[0][1]
+    return frozenset().union(*(lemmas for _, lemmas in found))
+
+
 def role_objects(
     index: GraphIndex,
     events: Iterable[int],
@@ -254,18 +290,27 @@ def role_objects(
     and for any activity when ``by_role``: "what did I leave on the table?" wants the thing
     left, not the table or the other objects of the event. When no role description fits, or
     the activity involves every object alike ("make coffee" uses the mug and the machine),
-    every involved object counts.
+    every involved object counts. A stranded preposition picks the objects whose role says it
+    ("with", "instrument"), else those the caption names right after it ("fried the eggs in
+    the black pan": the pan), as a captioner that gives no roles still says.
     """
     graph = index.graph
     singles_out = by_role or any(
         concept.alternatives[0][0] & _PLACEMENT for concept in clause.concepts
     )
     role_words = ROLE_OF_PREPOSITION.get(preposition or "", frozenset())
+    activity = frozenset().union(*(c.alternatives[0][0] for c in clause.concepts))
     fitting: dict[int, list[int]] = {}
     anyrole: dict[int, list[int]] = {}
     by_preposition: dict[int, list[int]] = {}
     by_place: dict[int, list[int]] = {}
+    by_summary: dict[int, list[int]] = {}
     for ev in events:
+        after = (
+            _after_preposition(graph.events[ev].summary, preposition or "", activity)
+            if role_words
+            else None
+        )
         # "what went into the pot?": in an event where the pot's role is the preposition's
         # ("into", "destination"), the other objects are what went there
         placed = any(
@@ -287,6 +332,8 @@ def role_objects(
                 and role_words & (set(edge.role.lower().split()) | text_lemmas(edge.role))
             ):
                 by_preposition.setdefault(edge.node, []).append(ev)
+            if after and index.object_words(edge.node) & after:
+                by_summary.setdefault(edge.node, []).append(ev)
             if singles_out and edge.role and index.text_matches(clause.concepts, edge.role) > 0:
                 fitting.setdefault(edge.node, []).append(ev)
-    return by_preposition or fitting or by_place or anyrole
+    return by_preposition or by_summary or fitting or by_place or anyrole
