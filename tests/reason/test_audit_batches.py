@@ -36,9 +36,9 @@ FLOORS = {
     "batch_b4": 0.57,
     "batch_b5": 0.54,
     "batch_b6": 0.45,
-    "batch_b7": 0.56,
+    "batch_b7": 0.58,
     "batch_c1": 0.62,
-    "batch_c2": 0.49,
+    "batch_c2": 0.48,  # 0.49 was partly luck: "after Monday's lunch" read as "since Monday"
     "batch_c3": 0.63,
     "batch_c4": 0.56,
     "batch_c5": 0.60,
@@ -48,8 +48,8 @@ FLOORS = {
     "batch_d2": 0.61,
     "batch_d3": 0.70,
     "batch_d4": 0.75,
-    "batch_d5": 0.65,
-    "batch_d6": 0.71,
+    "batch_d5": 0.66,
+    "batch_d6": 0.74,
 }
 """Mean score over each batch's answerable questions, as reached (first contact is lower)."""
 

@@ -29,7 +29,7 @@ from eggraph.reason.base import Answer, Modality, unknown_value
 from eggraph.reason.offline.engine import OfflineEngine
 from eggraph.reason.offline.grounding import Concept, GraphIndex
 from eggraph.reason.offline.intent import MOTION, Analysis, Focus
-from eggraph.reason.offline.lexicon import COLOURS, MATERIALS, PATTERNS, STATE_WORDS
+from eggraph.reason.offline.lexicon import COLOURS, MATERIALS, PARTICLES, PATTERNS, STATE_WORDS
 from eggraph.reason.offline.program import Choose, Program, Relate, Scan, compile_program
 from eggraph.reason.offline.selection import (
     anchor_events,
@@ -155,6 +155,8 @@ _STEP_GAP_NS = 120 * NS_PER_S
 _FEW = 3
 """More objects than this answering a question about one role is a list, not an answer."""
 _ABSENCE = 0.75
+_DESTINATIONS = frozenset(["in", "into", "inside", "on", "onto", "to"])
+"""Stranded prepositions of where a thing went: "what did the tube end up in?"."""
 _ROOM_FOR_PLACE = 0.6
 """A yes/no about a place answered only from the room it is in: the place was not checked."""
 """Confidence of a "no" that rests on no matching event having been observed."""
@@ -1369,24 +1371,32 @@ class _Solver:
 
     def came_from(self, r: _Result) -> list[int]:
         """Return the support or container a named object came from ("where did the new tube
-        come from?" → the tube box), when the question asks for an object in that sense; []
-        otherwise."""
+        come from?", "what did the charger come out of?" → the box) or ended up in ("what did
+        the old tube end up in?" → the bin), when the question asks for an object in that
+        sense; [] otherwise."""
         a = self.a
-        motion = all(c.alternatives[0][0] <= MOTION for c in a.main.concepts)
-        if a.stranded != "from" or not motion or a.target is None or a.target.generic:
+        motion = all(c.alternatives[0][0] <= MOTION | PARTICLES for c in a.main.concepts)
+        into = a.stranded in _DESTINATIONS
+        if (
+            (a.stranded != "from" and not into)
+            or not motion
+            or a.target is None
+            or a.target.generic
+        ):
             return []
         targets = self.target_ids()
         if len(targets) != 1:
             return []
         obj = self.graph.objects[next(iter(targets))]
-        t = self._before_last_move(obj)
+        t = self.moment() if into else self._before_last_move(obj)
         support = self.support_at(obj, t)
         if support is None:
             return []
         edge, holder = support
         r.edges_used.append(edge.id)
         r.nodes_used.append(obj.id)
-        r.because = f"{obj.name} was {edge.relation} {holder.name} before it last moved (spatial edge {edge.id})"
+        when = f"at {self._wall(t)}" if into else "before it last moved"
+        r.because = f"{obj.name} was {edge.relation} {holder.name} {when} (spatial edge {edge.id})"
         return [holder.id]
 
     def _before_last_move(self, obj: ObjectNode) -> int:

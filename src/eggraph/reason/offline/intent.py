@@ -1109,6 +1109,8 @@ def _stranded(tokens: list[Token], used: list[bool]) -> str | None:
     "... on 2025-07-22" or "... in the morning" the "on"/"in" governs the time instead.
     """
     left = [i for i, t in enumerate(tokens) if t.kind != "punct" and not used[i]]
+    if len(left) > 1 and tokens[left[-1]].text == "of" and tokens[left[-2]].text in ("out", "off"):
+        return "from"  # "what did the charger come out of?"
     if not left or tokens[left[-1]].text not in _STRANDABLE:
         return None
     i = left[-1]

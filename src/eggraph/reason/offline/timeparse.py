@@ -263,7 +263,12 @@ def parse_time(text: str, now: int, tz: str) -> TimeExpr:
             set_days(lo, first if m.group(1) != "this" else today + timedelta(days=1))
 
     # -- days -------------------------------------------------------------------------------
-    for m in scan.find(r"\b(?:since|after)\s+(yesterday|" + "|".join(_WEEKDAYS) + r")\b"):
+    for m in scan.find(
+        r"\b(?:since|after)\s+(yesterday|" + "|".join(_WEEKDAYS) + r")\b"
+        r"(?!\s+(?!" + _PART_RE + r"|at\b|around\b|about\b|i\b|we\b|you\b)[a-z]{3,})"
+    ):
+        # "since Monday", "after yesterday, ..."; but "after Monday's lunch" is after an event
+        # of that day, read as an anchor with its day
         if m.group(1) == "yesterday":
             start = at(today - timedelta(days=1), 0)
         else:
