@@ -1297,6 +1297,13 @@ class _Solver:
             t = self.now
         else:
             t = self.moment()
+        first = self._first_seen(obj)
+        if first is None or t < first:
+            raise _UnanswerableError(
+                f"{obj.name} was not observed before {self._wall(first)}"
+                if first is not None
+                else f"{obj.name} was never observed"
+            )
         room = self.room_at(obj, t, r)
         r.nodes_used.append(obj.id)
         r.position = self._position(obj, t)
@@ -1333,6 +1340,15 @@ class _Solver:
             r.because = (
                 f"event {_cite(event, self.tz)} is the last one of {obj.name} (node {obj.id})"
             )
+
+    def _first_seen(self, obj: ObjectNode) -> int | None:
+        """Return when the memory first knew where ``obj`` was: its first position, room or
+        support edge, or event; None if never. Before it, where it was is not known."""
+        graph = self.graph
+        times = [s.t for s in obj.positions[:1]]
+        times += [e.start for e in graph.parent_edges(obj.id)]
+        times += [graph.events[ev].start for ev in graph.events_of(obj.id)]
+        return min(times) if times else None
 
     def rests_on(self, r: _Result) -> str | None:
         """Answer "what is X on?" / "what is X in, and in which room?": the support or container

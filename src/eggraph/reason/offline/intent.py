@@ -613,8 +613,14 @@ class Analyzer:
             analysis.present = True  # "is the window open right now?"
         analysis.definite = _definite_activity(tokens, main_idx, main)
         analysis.stranded = _stranded(tokens, used)
-        if analysis.stranded is None and re.search(r"\bwhat\s+(?:was|is|got)\s+used\s+to\b", norm):
-            analysis.stranded = "with"  # "what was used to dry the dog?": the instrument
+        if analysis.stranded is None and re.search(
+            r"\bwhat\s+(?:(?:was|is|got)\s+used|(?:did|do|does)\s+(?:i|you|we|he|she|they|"
+            r"someone|somebody|the\s+person)\s+use)\s+to\b",
+            norm,
+        ):
+            # "what was used to dry the dog?", "what did I use to get the cactus out?": the
+            # instrument
+            analysis.stranded = "with"
         if focus_info.get("seen"):
             analysis.seen = True
             analysis.order = analysis.order or focus_info.get("order")  # type: ignore[assignment]

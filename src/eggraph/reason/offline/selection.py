@@ -249,6 +249,8 @@ _SUMMARY_PREPOSITIONS: dict[str, tuple[str, ...]] = {
     "on": ("on", "onto"),
 }
 """How a caption says the preposition a question strands: "fried eggs in the black pan"."""
+_PATIENT_ROLES = frozenset(["dobj", "obj", "object", "patient", "theme", "direct object"])
+"""Role labels of the thing acted on, as action-step annotations give them ("dobj")."""
 _PHRASE_WORDS = 4
 """Words after a caption's preposition that may name its object ("in the big black pan")."""
 
@@ -305,6 +307,7 @@ def role_objects(
     by_preposition: dict[int, list[int]] = {}
     by_place: dict[int, list[int]] = {}
     by_summary: dict[int, list[int]] = {}
+    by_patient: dict[int, list[int]] = {}
     for ev in events:
         after = (
             _after_preposition(graph.events[ev].summary, preposition or "", activity)
@@ -336,4 +339,6 @@ def role_objects(
                 by_summary.setdefault(edge.node, []).append(ev)
             if singles_out and edge.role and index.text_matches(clause.concepts, edge.role) > 0:
                 fitting.setdefault(edge.node, []).append(ev)
-    return by_preposition or by_summary or fitting or by_place or anyrole
+            if singles_out and edge.role and edge.role.strip().lower() in _PATIENT_ROLES:
+                by_patient.setdefault(edge.node, []).append(ev)
+    return by_preposition or by_summary or fitting or by_patient or by_place or anyrole
