@@ -30,13 +30,14 @@ FLOORS = {
     "batch_a5": 0.79,
     "batch_a6": 0.74,
     "batch_a7": 0.86,
+    "batch_a8": 0.81,
     "batch_b1": 0.42,
     "batch_b2": 0.64,
     "batch_b3": 0.64,
     "batch_b4": 0.57,
     "batch_b5": 0.54,
     "batch_b6": 0.45,
-    "batch_b7": 0.58,
+    "batch_b7": 0.62,
     "batch_c1": 0.62,
     "batch_c2": 0.48,  # 0.49 was partly luck: "after Monday's lunch" read as "since Monday"
     "batch_c3": 0.63,
@@ -91,8 +92,8 @@ def test_confidence_separates_right_from_wrong(scored: dict[str, list[AuditRow]]
     them (round 5 did, from 0.85 / 0.80)."""
     rows = [r for batch in scored.values() for r in batch]
     figures = calibration(rows)
-    assert figures["accuracy_at"] is not None and figures["accuracy_at"] >= 0.84
-    assert figures["auroc"] is not None and figures["auroc"] >= 0.78
+    assert figures["accuracy_at"] is not None and figures["accuracy_at"] >= 0.88
+    assert figures["auroc"] is not None and figures["auroc"] >= 0.80
 
 
 def test_an_unanswerable_question_is_right_only_when_the_answer_says_unsure() -> None:

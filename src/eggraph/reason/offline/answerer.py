@@ -92,6 +92,9 @@ class OfflineAnswerer:
                 trace=tuple(solver.trace),
             )
         result.confidence = min(result.confidence, solver.match_cap)
+        if isinstance(program.source, Relate):
+            # the answer rests on two matches, the anchor's and its own, and on their order
+            result.confidence = min(result.confidence, _RELATED)
         if (
             modality is Modality.TEXT
             and analysis.focus is Focus.OBJECT
@@ -108,7 +111,9 @@ class OfflineAnswerer:
             result.because += "; the graph records no people, so who it was is a guess"
         if analysis.ignored:
             # each word the graph could not ground is something the answer may have missed
-            result.confidence *= _IGNORED_COST ** len(analysis.ignored)
+            result.confidence = min(
+                result.confidence * _IGNORED_COST ** len(analysis.ignored), _IGNORED_CAP
+            )
             result.because += "; set aside, matching nothing: " + ", ".join(
                 f"'{w}'" for w in analysis.ignored
             )
@@ -154,12 +159,12 @@ _STEP_GAP_NS = 120 * NS_PER_S
 
 _FEW = 3
 """More objects than this answering a question about one role is a list, not an answer."""
-_ABSENCE = 0.75
 _DESTINATIONS = frozenset(["in", "into", "inside", "on", "onto", "to"])
 """Stranded prepositions of where a thing went: "what did the tube end up in?"."""
+_ABSENCE = 0.75
+"""Confidence of a "no" that rests on no matching event having been observed."""
 _ROOM_FOR_PLACE = 0.6
 """A yes/no about a place answered only from the room it is in: the place was not checked."""
-"""Confidence of a "no" that rests on no matching event having been observed."""
 _COUNTED = 0.7
 """Confidence of a count of occasions: one differently worded caption changes it."""
 _DESCRIBED = 0.6
@@ -185,6 +190,13 @@ and in which room?"."""
 
 _IGNORED_COST = 0.85
 """Confidence kept per question word that matched nothing in the graph and was set aside."""
+_IGNORED_CAP = 0.75
+"""At most this with any word set aside: part of the question went unread (over the blind
+audits, such answers at 0.85 were right 69 % of the time)."""
+_RELATED = 0.75
+"""At most this for an answer related to another event ("right after I made tea"): the
+anchor's match, the clause's and their order must all hold (right 69 % of the time at ≥ 0.8
+over the blind audits)."""
 
 _SCORE_TIER = 0.3
 """Events matching this much worse than the best match are not the occasion asked about."""
