@@ -163,6 +163,8 @@ _DESTINATIONS = frozenset(["in", "into", "inside", "on", "onto", "to"])
 """Stranded prepositions of where a thing went: "what did the tube end up in?"."""
 _ABSENCE = 0.75
 """Confidence of a "no" that rests on no matching event having been observed."""
+_LEAVING = frozenset(["leave", "exit", "out"])
+"""Words of an object leaving a room: "has the mug ever left the coffee room?"."""
 _ROOM_FOR_PLACE = 0.6
 """A yes/no about a place answered only from the room it is in: the place was not checked."""
 _COUNTED = 0.7
@@ -965,6 +967,8 @@ class _Solver:
             return
         if self.rests_where_asked(r):
             return
+        if self.left_room(r):
+            return
         if a.missing:
             r.boolean = a.negated
             r.because = "nothing the robot observed is " + " or ".join(f"'{m}'" for m in a.missing)
@@ -1109,6 +1113,54 @@ class _Solver:
             r.because = f"{graph.objects[oid].name} {'was' if hits else 'was not'} on/in {where} {when} by its support edges"
             self.trace.append(
                 f"support of {graph.objects[oid].name} {when} -> {'yes' if hits else 'no'}"
+            )
+            return True
+        return False
+
+    def left_room(self, r: _Result) -> bool:
+        """Answer "has the mug ever left the coffee room?" from the object's room edges: was it
+        in the room and later in another (up to the question's moment). False (not answered)
+        when the question is not that or the object has no room history."""
+        a = self.a
+        target = a.target
+        if (
+            target is None
+            or target.generic
+            or not a.main.concepts
+            or not all(c.alternatives[0][0] <= _LEAVING for c in a.main.concepts)
+            or a.anchor is not None
+        ):
+            return False
+        rooms = asked_rooms(a)
+        if not rooms:
+            return False
+        graph = self.graph
+        limit = self.moment()
+        for oid in sorted(self.target_ids()):
+            stays = sorted(
+                (
+                    e
+                    for e in graph.parent_edges(oid)
+                    if e.parent in graph.rooms and e.start <= limit
+                ),
+                key=lambda e: e.start,
+            )
+            inside = [e for e in stays if e.parent in rooms]
+            if not inside:
+                continue
+            gone = [e for e in stays if e.parent not in rooms and e.start > inside[0].start]
+            r.boolean = bool(gone) != a.negated
+            r.nodes_used += [oid, *sorted(rooms)]
+            r.edges_used += [e.id for e in (gone or inside)[:3]]
+            where = self._room_names(rooms)
+            r.because = (
+                f"{graph.objects[oid].name} was in {where}, then in "
+                f"{self.graph.rooms[gone[0].parent].name} (spatial edge {gone[0].id})"
+                if gone
+                else f"{graph.objects[oid].name} was never in another room after {where}"
+            )
+            self.trace.append(
+                f"room edges of {graph.objects[oid].name} -> {'left' if gone else 'stayed'}"
             )
             return True
         return False
