@@ -1569,10 +1569,17 @@ class _Solver:
         if self.predicate_rooms and target is not None:
             obj = self.one_object(r)
             rooms = asked_rooms(a)
+            lo, hi = self.window() or (None, None)
             edges = sorted(
-                (e for e in self.graph.parent_edges(obj.id) if e.parent in rooms),
+                (
+                    e
+                    for e in self.graph.parent_edges(obj.id)
+                    if e.parent in rooms
+                    and (hi is None or e.start <= hi)
+                    and (lo is None or e.end is None or e.end >= lo)
+                ),
                 key=lambda e: e.start,
-            )
+            )  # "in exam room 1 on Tuesday": the stays that overlap the day
             if not edges:
                 raise _UnanswerableError(f"{obj.name} was never in {self._room_names(rooms)}")
             edge = edges[-1] if a.order != "first" else edges[0]

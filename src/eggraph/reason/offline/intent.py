@@ -1003,6 +1003,15 @@ class Analyzer:
             # the mention right after which/what/how many is the asked-for class
             for m in mentions:
                 if 0 <= m.first - wh_at <= 3 and _only_fillers(tokens, wh_at + 1, m.first):
+                    if (
+                        a.stranded is not None
+                        and any(tokens[j].text in _AUX for j in range(wh_at + 1, m.first))
+                        and any(
+                            not c.alternatives[0][0] <= MOTION | PARTICLES | _STATE_VERBS
+                            for c in a.main.concepts
+                        )
+                    ):
+                        break  # "what was the table cleaned with?": the table is the patient
                     return m
             return Mention("object", None, (), {}, wh_at, wh_at)
         if a.focus is Focus.OBJECT:
@@ -1145,10 +1154,9 @@ def _definite_activity(tokens: list[Token], idx: list[int], clause: Clause) -> b
 def _sums(tokens: list[Token], i: int) -> bool:
     """Return whether token ``i`` is part of a summing phrase ("added together", "adding up")."""
     verbs, particles = _SUMMING
-    lem = tokens[i].lemma
-    nxt = tokens[i + 1].text if i + 1 < len(tokens) else ""
-    before = tokens[i - 1].lemma if i > 0 else ""
-    return (lem in verbs and nxt in particles) or (tokens[i].text in particles and before in verbs)
+    if tokens[i].lemma in verbs:
+        return any(t.text in particles for t in tokens[i + 1 : i + 4])  # "adding it all up"
+    return tokens[i].text in particles and any(t.lemma in verbs for t in tokens[max(0, i - 3) : i])
 
 
 def _perfect(tokens: list[Token], i: int) -> bool:
@@ -1244,6 +1252,7 @@ _SPATIAL_PREPOSITIONS = frozenset(
         "inside",
         "next",
         "off",
+        "out",
         "against",
         "across",
     ]

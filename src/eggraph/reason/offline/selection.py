@@ -251,8 +251,9 @@ _SUMMARY_PREPOSITIONS: dict[str, tuple[str, ...]] = {
 """How a caption says the preposition a question strands: "fried eggs in the black pan"."""
 _PATIENT_ROLES = frozenset(["dobj", "obj", "object", "patient", "theme", "direct object"])
 """Role labels of the thing acted on, as action-step annotations give them ("dobj")."""
-_PHRASE_WORDS = 4
-"""Words after a caption's preposition that may name its object ("in the big black pan")."""
+_PHRASE_WORDS = 6
+"""Words after a caption's preposition that may name its object ("with what looks like a blue
+spray bottle")."""
 
 
 def _after_preposition(summary: str, preposition: str, activity: frozenset[str]) -> frozenset[str]:
