@@ -20,6 +20,7 @@ from eggraph.reason.offline.grounding import GraphIndex
 from eggraph.reason.offline.intent import Analysis, Focus
 from eggraph.reason.offline.program import Relate, Scan
 from eggraph.reason.offline.selection import (
+    activity_scores,
     all_anchor_events,
     best_candidates,
     involves,
@@ -110,7 +111,7 @@ class OfflinePlanner:
             return frozenset(), frozenset(self._occasions(a, view, targets, now) | anchors)
         scores: dict[int, float] | None = None
         if main.concepts:
-            scores = index.match_events(main.concepts, within=view.events).scores
+            scores = activity_scores(main, set(view.events), index)
         elif not main.mentions:
             # the main clause names nothing: every event of G^(1) may hold the answer
             scores = dict.fromkeys(view.events, 1.0)

@@ -13,6 +13,7 @@ from collections.abc import Iterable
 from eggraph.graph import EventGroundingGraph, View
 from eggraph.reason.offline.grounding import GraphIndex, text_lemmas
 from eggraph.reason.offline.intent import MOTION, Analysis, Clause, Focus, Mention
+from eggraph.reason.offline.lexicon import PARTICLES
 
 
 def room_is_predicate(a: Analysis) -> bool:
@@ -150,7 +151,7 @@ def clause_events(
         pool = [e for e in pool if graph.events[e].room in chosen]
     pool_set = set(pool)
     if clause.concepts:
-        scores = index.match_events(clause.concepts, within=pool_set).scores
+        scores = activity_scores(clause, pool_set, index)
     else:
         scores = dict.fromkeys(pool_set, 1.0)
     mentions = list(clause.mentions)
@@ -167,6 +168,90 @@ def clause_events(
             if involves(graph, e, objects) or (not is_target and mentions_word(index, e, mention))
         }
     return scores
+
+
+_TRANSFER_VERBS = frozenset(
+    [
+        "take",
+        "pull",
+        "lift",
+        "remove",
+        "grab",
+        "get",
+        "fetch",
+        "pick",
+        "draw",
+        "retrieve",
+        "slide",
+        "tip",
+        "pour",
+        "empty",
+        "put",
+        "place",
+        "set",
+        "lay",
+        "drop",
+        "throw",
+        "insert",
+        "stick",
+        "stuff",
+        "tuck",
+        "load",
+        "store",
+        "stash",
+        "move",
+        "bring",
+        "carry",
+        "go",
+        "end",
+        "return",
+    ]
+)
+"""Verbs that only move a thing from or to a place: "pulled out of the cabinet" is any event
+in which the cabinet is the source, however the captioner worded it ("take X from cabinet")."""
+_TRANSFER_MATCH = 0.9
+
+
+def activity_scores(clause: Clause, pool: set[int], index: GraphIndex) -> dict[int, float]:
+    """Return event id → how well the events of ``pool`` match the clause's activity: its
+    concepts against summaries and roles, and for a verb that only moves things, the events in
+    which the named place is the source or destination (``_transfers``)."""
+    scores = index.match_events(clause.concepts, within=pool).scores
+    for ev, score in _transfers(clause, pool, index).items():
+        scores[ev] = max(scores.get(ev, 0.0), score)
+    return scores
+
+
+def _transfers(clause: Clause, pool: set[int], index: GraphIndex) -> dict[int, float]:
+    """Return the events of ``pool`` in which a place the clause names after a source or
+    destination preposition ("out of the cabinet", "into the bin") has that role — by its
+    role label or by the caption's wording — when the clause's verb only moves things."""
+    if not all(c.alternatives[0][0] <= _TRANSFER_VERBS | PARTICLES for c in clause.concepts):
+        return {}
+    graph = index.graph
+    found: dict[int, float] = {}
+    for mention in clause.mentions:
+        direction = "from" if mention.preposition in ("from", "out", "off") else mention.preposition
+        role_words = ROLE_OF_PREPOSITION.get(direction or "")
+        if not mention.spatial or role_words is None:
+            continue
+        places = best_candidates(mention)
+        for oid in places:
+            for ev in graph.events_of(oid):
+                if ev not in pool:
+                    continue
+                for edge in graph.edges_of_event(ev):
+                    if edge.node != oid:
+                        continue
+                    labelled = edge.role and role_words & (
+                        set(edge.role.lower().split()) | text_lemmas(edge.role)
+                    )
+                    said = index.object_words(oid) & _after_preposition(
+                        graph.events[ev].summary, direction or "", frozenset()
+                    )
+                    if labelled or said:
+                        found[ev] = _TRANSFER_MATCH
+    return found
 
 
 def anchor_events(a: Analysis, view: View, index: GraphIndex, *, second: bool = False) -> set[int]:
@@ -200,6 +285,14 @@ _PLACEMENT = frozenset(
         "lay",
         "take",
         "pick",
+        "pull",
+        "lift",
+        "slide",
+        "tip",
+        "tuck",
+        "insert",
+        "stash",
+        "retrieve",
         "grab",
         "move",
         "carry",
