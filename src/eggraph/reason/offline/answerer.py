@@ -1600,8 +1600,17 @@ class _Solver:
             return
         changes = self.state_changes()
         if changes:
-            t, obj = changes[0] if a.order == "first" else changes[-1]
-            if len(changes) > 1 and a.order is None:
+            if a.nth is not None:
+                # "the third time the kettle was put on": the n-th change, not the last
+                nth = _nth(changes, a.nth)
+                if nth is None:
+                    raise _UnanswerableError(
+                        f"the question asks for change {a.nth} but {len(changes)} were recorded"
+                    )
+                t, obj = nth
+            else:
+                t, obj = changes[0] if a.order == "first" else changes[-1]
+            if len(changes) > 1 and a.order is None and a.nth is None:
                 r.confidence = min(r.confidence, 0.6)
             r.time = t
             r.interval = (t, t)

@@ -542,7 +542,8 @@ class GraphIndex:
         WordNet: a thing a robot could see ("microwave": a concrete noun) is "missing" — the
         graph holds nothing of it, so nothing matches and "did I use the microwave?" is no; an
         adjective or adverb, a noun of time, state, quantity, attribute or relation, a stative
-        or catenative verb, an occurrence noun ("session") is "filler" and is set aside. Verbs
+        or catenative verb, an occurrence noun ("session"), a word for a person ("my mum's
+        glasses": people are no nodes) is "filler" and is set aside. Verbs
         of action and nouns of acts stay "ok": an absent "dance" is an event that did not happen.
         """
         if len(concept.text.split()) > 1 or len(concept.alternatives[0][0]) != 1:
@@ -559,6 +560,8 @@ class GraphIndex:
         if reading is None:
             return "ok"  # an adjective or adverb is not required anyway; an unknown word is content
         pos, lexfile = reading
+        if word in _KIN or (pos == "n" and lexfile == _PERSON_NOUN_FILE):
+            return "filler"  # "my mum's glasses", "the owner": people are no nodes (§III)
         if pos == "n" and wordnet.scene_sense(word) is not None:
             return "missing"
         if pos == "n" and lexfile in _ABSTRACT_NOUN_FILES:
@@ -782,6 +785,10 @@ class GraphIndex:
 _ABSTRACT_NOUN_FILES = frozenset([3, 7, 9, 11, 15, 23, 24, 26, 28])
 """WordNet noun files (lexnames(5WN)) that name no act or thing: noun.Tops, noun.attribute,
 noun.cognition, noun.event, noun.location, noun.quantity, noun.relation, noun.state, noun.time."""
+_PERSON_NOUN_FILE = 18
+"""noun.person: "wife", "owner", "flatmate" — who did something, never a thing in the scene."""
+_KIN = frozenset(["mum", "mummy", "nan", "nana", "gran", "granny", "ma", "pa"])
+"""Words for people whose commonest WordNet sense is another ("mum": a chrysanthemum)."""
 _STATIVE_VERB_FILE = 42
 """verb.stative: being and having ("stretch", "lie"), not doing."""
 

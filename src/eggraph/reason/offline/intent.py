@@ -1175,6 +1175,10 @@ def _copular(body: list[Token], a: Analysis) -> str | None:
     return "past" if a.copula or first in ("was", "were") else None
 
 
+_ON_ENDS = frozenset(["for", "at", "again", "this", "that", "today", "yesterday", "when", "and"])
+"""Words after "put on" that leave it without an object: the idiom "put the kettle on"."""
+
+
 def _state_change(tokens: list[Token], idx: list[int], *, copular: str | None) -> str | None:
     """Return the state a verb of the clause says an object entered ("switched on" → "on").
 
@@ -1191,6 +1195,10 @@ def _state_change(tokens: list[Token], idx: list[int], *, copular: str | None) -
             for j in spoken[k + 1 : k + 5]:
                 if tokens[j].text in SWITCH_PARTICLES:
                     return SWITCH_PARTICLES[tokens[j].text]
+        if tok.lemma == "put" and k + 1 < len(spoken) and tokens[spoken[k + 1]].text == "on":
+            after = spoken[k + 2] if k + 2 < len(spoken) else None
+            if after is None or tokens[after].text in _ON_ENDS:
+                return "on"  # "when was the kettle put on?": switched on, not put on something
         state = STATE_CHANGE_VERBS.get(tok.lemma)
         if state is not None and not (copular is not None and tok.text in STATE_WORDS):
             return state
@@ -1625,9 +1633,20 @@ def _fragment_focus(words: list[str], lemmas: list[str], info: dict[str, object]
         return None
     if words[0] in _EXISTENTIAL:
         return Focus.YESNO
-    if lemmas[0] in _GENERIC_OBJECT:
-        info["wh_at"] = 0
+    head = 0
+    while head < len(words) - 1 and (
+        words[head] in ("and", "so", "then", "also", "the", "a", "my")
+        or lemmas[head] in _ORDINALS
+        or lemmas[head] in _ORDER_FIRST
+        or lemmas[head] in _ORDER_LAST
+    ):
+        head += 1  # "and the room she was seen in least often?", "second thing I took out?"
+    if lemmas[head] in _GENERIC_OBJECT:
+        info["wh_at"] = head
         return Focus.OBJECT
+    if lemmas[head] in ("room", "place") and head + 1 < len(words):
+        info["wh_at"] = head
+        return Focus.ROOM
     for i, word in enumerate(words[:-1]):
         if word in ("number", "count", "tally") and words[i + 1] == "of":
             info["wh_at"] = i + 1
