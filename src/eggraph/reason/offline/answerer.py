@@ -37,6 +37,7 @@ from eggraph.reason.offline.selection import (
     best_candidates,
     clause_events,
     involves,
+    process_only,
     role_objects,
     room_is_predicate,
 )
@@ -156,6 +157,8 @@ _STATE_ALIASES = {"running": "on", "shut": "closed", "lit": "on", "opened": "ope
 
 _STEP_GAP_NS = 120 * NS_PER_S
 """Consecutive matching events at most this far apart are steps of one activity."""
+_PROCESS_REACH_NS = 3600 * NS_PER_S
+"""How far around an anchor the steps of a process over a thing are looked for."""
 
 _FEW = 3
 """More objects than this answering a question about one role is a list, not an answer."""
@@ -402,9 +405,21 @@ class _Solver:
                     earlier = earlier[-1:]
                 kept.update((e.id, e) for e in earlier)
             else:
-                kept.update(
-                    (e.id, e) for e in events if e.start <= anchor.end and e.end >= anchor.start
-                )
+                # "while making the dough": the run of steps the anchor occasion belongs to —
+                # of every step around it when the anchor names only a process over a thing
+                steps = anchors
+                if self.a.anchor is not None and process_only(self.a.anchor):
+                    near = self.graph.events_overlapping(
+                        anchor.start - _PROCESS_REACH_NS, anchor.end + _PROCESS_REACH_NS
+                    )
+                    steps = sorted(
+                        {
+                            e.id: e for e in [*anchors, *(self.graph.events[i] for i in near)]
+                        }.values(),
+                        key=lambda e: (e.start, e.id),
+                    )
+                lo, hi = _run_around(steps, anchor)
+                kept.update((e.id, e) for e in events if e.start <= hi and e.end >= lo)
         self.chosen_anchor = chosen[-1]
         return sorted(kept.values(), key=lambda e: (e.start, e.id))
 
@@ -2124,6 +2139,18 @@ def _room_containing(
     if not graph.rooms:
         return None
     return min(graph.rooms.values(), key=lambda rm: math.dist(rm.position[:2], position[:2])).id
+
+
+def _run_around(events: Sequence[EventNode], event: EventNode) -> tuple[int, int]:
+    """Return the span of the run of time-sorted ``events`` (each within ``_STEP_GAP_NS`` of the
+    last) that holds ``event``: one activity logged as steps."""
+    k = next(i for i, e in enumerate(events) if e.id == event.id)
+    lo_i, hi_i = k, k
+    while lo_i > 0 and events[lo_i].start - events[lo_i - 1].end <= _STEP_GAP_NS:
+        lo_i -= 1
+    while hi_i + 1 < len(events) and events[hi_i + 1].start - events[hi_i].end <= _STEP_GAP_NS:
+        hi_i += 1
+    return events[lo_i].start, max(e.end for e in events[lo_i : hi_i + 1])
 
 
 def _nth(items: Sequence[_T], n: int) -> _T | None:

@@ -9,6 +9,7 @@ is a bisection, a room an edge lookup, a concept a posting-list union, an object
 from __future__ import annotations
 
 from collections.abc import Iterable
+from dataclasses import replace
 
 from eggraph.graph import EventGroundingGraph, View
 from eggraph.reason.offline.grounding import GraphIndex, text_lemmas
@@ -267,7 +268,42 @@ def anchor_events(a: Analysis, view: View, index: GraphIndex, *, second: bool = 
     elif time.point is not None:
         window = (time.point - index.longest_event, time.point + index.longest_event)
     found = clause_events(clause, view, index, window=window)
+    if not found and clause.mentions and process_only(clause):
+        # "while making the dough", "during the tank clean": steps never say "make"; the
+        # occasion is the events of the thing being made or cleaned
+        found = clause_events(replace(clause, concepts=[]), view, index, window=window)
     return set(found) if (clause.concepts or clause.mentions or clause.rooms) else set()
+
+
+_PROCESS_VERBS = frozenset(
+    [
+        "make",
+        "build",
+        "work",
+        "clean",
+        "prepare",
+        "fix",
+        "repair",
+        "assemble",
+        "do",
+        "cook",
+        "bake",
+        "change",
+        "set",
+        "finish",
+        "job",
+        "task",
+    ]
+)
+"""Verbs (and nouns) of a process over an object, which action steps spell out step by step
+("make the dough" is weighing, mixing, kneading it)."""
+
+
+def process_only(clause: Clause) -> bool:
+    """Return whether the clause's activity words only say a process went on over its objects."""
+    return bool(clause.concepts) and all(
+        c.alternatives[0][0] <= _PROCESS_VERBS | PARTICLES for c in clause.concepts
+    )
 
 
 def all_anchor_events(a: Analysis, view: View, index: GraphIndex) -> set[int]:
