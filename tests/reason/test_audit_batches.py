@@ -24,7 +24,7 @@ BATCHES = sorted(AUDITS.glob("batch_*.json"))
 
 FLOORS = {
     "batch_a1": 0.77,
-    "batch_a2": 0.70,
+    "batch_a2": 0.72,
     "batch_a3": 0.76,
     "batch_a4": 0.73,  # 0.75 was luck: 'still sitting on the table' said no for want of a 'sitting' event
     "batch_a5": 0.79,
@@ -37,8 +37,8 @@ FLOORS = {
     "batch_b4": 0.58,
     "batch_b5": 0.59,
     "batch_b6": 0.47,
-    "batch_b7": 0.63,
-    "batch_b8": 0.46,
+    "batch_b7": 0.65,
+    "batch_b8": 0.48,
     "batch_c1": 0.63,
     "batch_c2": 0.49,
     "batch_c3": 0.63,
@@ -46,7 +46,7 @@ FLOORS = {
     "batch_c5": 0.61,
     "batch_c6": 0.52,
     "batch_c7": 0.60,
-    "batch_c8": 0.59,
+    "batch_c8": 0.62,
     "batch_d1": 0.66,
     "batch_d2": 0.61,
     "batch_d3": 0.72,

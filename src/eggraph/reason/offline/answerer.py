@@ -168,6 +168,8 @@ _ABSENCE = 0.75
 """Confidence of a "no" that rests on no matching event having been observed."""
 _LEAVING = frozenset(["leave", "exit", "out"])
 """Words of an object leaving a room: "has the mug ever left the coffee room?"."""
+_PRESENT_FROM_EVENTS = 0.6
+"""A present state ("is it closed now?") answered from past events, for want of a state log."""
 _ROOM_FOR_PLACE = 0.6
 """A yes/no about a place answered only from the room it is in: the place was not checked."""
 _COUNTED = 0.7
@@ -975,7 +977,7 @@ class _Solver:
             r.because = f"no object in the graph matches '{target.text}'"
             r.confidence = 0.8
             return
-        changes = self.state_changes()
+        changes = self.state_changes() if a.every is None else []
         if changes:
             r.boolean = not a.negated
             r.because = self._cite_changes(changes, r)
@@ -1089,6 +1091,10 @@ class _Solver:
             ]
             r.confidence = min(1.0, max(self.scores.get(e.id, 1.0) for e in events))
             r.because = f"event {_cite(events[-1], self.tz)} matches"
+            if a.present and a.state is not None:
+                # "is the cabinet closed right now?" with no state log: an event says what
+                # happened then, not the state now
+                r.confidence = min(r.confidence, _PRESENT_FROM_EVENTS)
         else:
             # the robot sees only part of the day: never seeing something is weaker evidence
             # than seeing it
@@ -1190,12 +1196,22 @@ class _Solver:
         observed = {
             format_wall(graph.events[e].start, self.tz)[:10] for e in graph.events_within(lo, hi)
         }
-        events = self.events()
+        changes = self.state_changes()
+        if changes:
+            # "did someone shut the computer down every evening?": the days of its state log
+            # on which it entered that state
+            times = [t for t, _ in changes]
+            r.nodes_used += list(dict.fromkeys(obj.id for _, obj in changes))
+            events: list[EventNode] = []
+        else:
+            events = self.events()
+            times = [e.start for e in events]
         if a.every_part is not None:
             # "every morning": only the matching events of that part of each day count
             first, last = a.every_part
+            times = [t for t in times if first <= _local_hour(t, self.tz) < last]
             events = [e for e in events if first <= _local_hour(e.start, self.tz) < last]
-        done = {format_wall(e.start, self.tz)[:10] for e in events}
+        done = {format_wall(t, self.tz)[:10] for t in times}
         missed = sorted(observed - done)
         r.boolean = (not missed and bool(observed)) != a.negated
         r.nodes_used += [e.id for e in events]
@@ -1204,7 +1220,7 @@ class _Solver:
             if not missed
             else f"no matching event on {', '.join(missed)}"
         )
-        if not events:
+        if not times:
             # not one day matched: likelier the words than the days (an activity captioned
             # otherwise), so the "no" rests on absence alone
             r.confidence = min(r.confidence, _ABSENCE)

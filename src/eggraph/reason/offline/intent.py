@@ -1043,7 +1043,13 @@ class Analyzer:
             a.copula = True
         if a.focus is Focus.LOCATION and a.target is None:
             a.focus = Focus.ROOM
-        if a.focus is Focus.ROOM and a.target is not None and a.copula and not main.concepts:
+        if (
+            a.focus is Focus.ROOM
+            and a.target is not None
+            and (a.copula or a.stranded is not None)
+            and all(c.alternatives[0][0] <= _STATE_VERBS | POSTURE for c in main.concepts)
+        ):
+            # "which room is the novel in, and what is it lying on?": where it is
             a.focus = Focus.LOCATION
         if a.focus is Focus.HISTORY and a.target is None:
             a.focus = Focus.ACTIVITY

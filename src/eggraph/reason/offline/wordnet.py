@@ -90,6 +90,10 @@ TOO_GENERAL = frozenset(
         "point",
         "area",
         "region",
+        "room",  # a toilet is "a room or building": rooms are the room layer, never objects
+        "place",
+        "space",
+        "building",
         "system",
         "causal_agent",
         "cause",
