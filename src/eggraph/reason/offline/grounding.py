@@ -676,12 +676,24 @@ class GraphIndex:
             per_concept.append((concept, weights))
         if not per_concept:
             return {}
+        said = len(per_concept)  # the words a long description gave, required or not
+        optional = [cw for cw in per_concept if not cw[0].required]
+        per_concept = [cw for cw in per_concept if cw[0].required] or optional
+        if per_concept is optional:
+            optional = []
         per_concept.sort(key=lambda cw: len(cw[1]))
         candidates = set(per_concept[0][1])
         for _, weights in per_concept[1:]:
             candidates &= weights.keys()
+        for concept, weights in optional:
+            # a word that is not required ("out" of "drink out of") narrows the matches when
+            # some hold it and vetoes none
+            narrowed = candidates & weights.keys()
+            if narrowed:
+                candidates = narrowed
+                per_concept.append((concept, weights))
         partial = False
-        if not candidates and len(per_concept) >= _PARTIAL_FROM:
+        if not candidates and said >= _PARTIAL_FROM:
             # a long description ("the kids left their shoes lying in the hallway") rarely has
             # every word in one caption: a document missing one concept still matches, weaker
             counts: dict[int, int] = {}

@@ -725,6 +725,11 @@ class Analyzer:
             if len(words) == 1 and concept.alternatives[0][0] <= STATE_WORDS:
                 kept.append(Concept(concept.text, concept.alternatives, required=False))
                 continue
+            if len(words) == 1 and concept.alternatives[0][0] <= PARTICLES and len(concepts) > 1:
+                # "drink out of", "wrap up", "hang back up": a caption may say "drinks from",
+                # "finishes": the particle helps a match, never vetoes one
+                kept.append(Concept(concept.text, concept.alternatives, required=False))
+                continue
             kept.append(concept)
         if any(
             (

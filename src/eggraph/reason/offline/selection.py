@@ -16,6 +16,9 @@ from eggraph.reason.offline.grounding import GraphIndex, text_lemmas
 from eggraph.reason.offline.intent import MOTION, Analysis, Clause, Focus, Mention
 from eggraph.reason.offline.lexicon import PARTICLES
 
+_BEING_PARTICLES = PARTICLES - {"away", "off"}
+"""Particles that keep a thing in the room named: "ended up out on the balcony"."""
+
 
 def room_is_predicate(a: Analysis) -> bool:
     """Return whether the question's room is what it asks about, not a filter on events.
@@ -24,7 +27,8 @@ def room_is_predicate(a: Analysis) -> bool:
     in the kitchen?" ask about containment (spatial edges); no activity restricts them.
     """
     main = a.main
-    motion_only = all(c.alternatives[0][0] <= MOTION for c in main.concepts)
+    # ("out on the balcony" is in it; "away from the lab" is not)
+    motion_only = all(c.alternatives[0][0] <= MOTION | _BEING_PARTICLES for c in main.concepts)
     if not asked_rooms(a) - set().union(*(m.rooms for m in main.mentions)) or (
         not motion_only or a.anchor is not None
     ):
