@@ -248,9 +248,7 @@ def _transfers(clause: Clause, pool: set[int], index: GraphIndex) -> dict[int, f
                 for edge in graph.edges_of_event(ev):
                     if edge.node != oid:
                         continue
-                    labelled = edge.role and role_words & (
-                        set(edge.role.lower().split()) | text_lemmas(edge.role)
-                    )
+                    labelled = bool(edge.role) and role_says(edge.role, role_words)
                     said = index.object_words(oid) & _after_preposition(
                         graph.events[ev].summary, direction or "", frozenset()
                     )
@@ -410,6 +408,23 @@ def _after_preposition(summary: str, preposition: str, activity: frozenset[str])
     return frozenset().union(*(lemmas for _, lemmas in found))
 
 
+def role_says(role: str, words: frozenset[str]) -> bool:
+    """Return whether an event edge's role d^i_T gives one of ``words`` ("from", "source").
+
+    A short role is a label ("into", "dobj", "instrument"); in a longer one ("used to heat
+    water", "put in the sink") a bare preposition may be grammar, not the role: there only the
+    role nouns and "into"/"onto"/"from" count.
+    """
+    said = set(role.lower().split())
+    said |= text_lemmas(role)
+    if len(role.split()) > 2:
+        said -= _GRAMMAR_WORDS
+    return bool(words & said)
+
+
+_GRAMMAR_WORDS = frozenset(["to", "in", "on", "with", "by", "out", "using", "use", "inside"])
+
+
 def role_objects(
     index: GraphIndex,
     events: Iterable[int],
@@ -453,8 +468,7 @@ def role_objects(
         placed = any(
             edge.node in (places or {})
             and edge.role
-            and ROLE_OF_PREPOSITION.get((places or {})[edge.node], frozenset())
-            & (set(edge.role.lower().split()) | text_lemmas(edge.role))
+            and role_says(edge.role, ROLE_OF_PREPOSITION.get((places or {})[edge.node], frozenset()))
             for edge in graph.edges_of_event(ev)
         )
         for edge in graph.edges_of_event(ev):
@@ -466,7 +480,7 @@ def role_objects(
             if (
                 role_words
                 and edge.role
-                and role_words & (set(edge.role.lower().split()) | text_lemmas(edge.role))
+                and role_says(edge.role, role_words)
             ):
                 by_preposition.setdefault(edge.node, []).append(ev)
             if after and index.object_words(edge.node) & after:
