@@ -170,6 +170,8 @@ _LEAVING = frozenset(["leave", "exit", "out"])
 """Words of an object leaving a room: "has the mug ever left the coffee room?"."""
 _PRESENT_FROM_EVENTS = 0.6
 """A present state ("is it closed now?") answered from past events, for want of a state log."""
+_ROOMS_LIST = re.compile(r"\b(?:which|what|all the|list the)\s+rooms\b")
+"""A question for every room a thing has been in ("which rooms has the drill been in?")."""
 _ROOM_FOR_PLACE = 0.6
 """A yes/no about a place answered only from the room it is in: the place was not checked."""
 _COUNTED = 0.7
@@ -282,6 +284,11 @@ class _Solver:
         """Return now for a question in the present tense with no time of its own ("is it
         still on the desk?"), else its moment."""
         return self.now if self.a.present and self.a.time.point is None else self.moment()
+
+    def _motion_only(self) -> bool:
+        """Return whether the main clause's words only say a thing moved or came ("come",
+        "end up"): where from is then where it was before its last move."""
+        return all(c.alternatives[0][0] <= MOTION | PARTICLES for c in self.a.main.concepts)
 
     def _only_the_state(self) -> bool:
         """Return whether the main clause's words only name the state asked about ("open",
@@ -1358,6 +1365,9 @@ class _Solver:
     def location(self, r: _Result) -> None:
         a = self.a
         obj = self.one_object(r)
+        if _ROOMS_LIST.search(a.question.lower()):
+            self.rooms_visited(obj, r)
+            return
         if a.anchor is not None:
             self.events()
             anchor = getattr(self, "chosen_anchor", None)
@@ -1374,9 +1384,11 @@ class _Solver:
             t = self._last_seen(obj, self.moment())
             if t < 0:
                 raise _UnanswerableError(f"{obj.name} was never observed")
-        elif a.stranded == "from" and not a.main.rooms:
+        elif a.stranded == "from" and not a.main.rooms and self._motion_only():
             t = self._before_last_move(obj)  # "where did the book come from?"
         elif not a.copula and (a.main.concepts or a.main.light):
+            # "where did I grab the mug from this morning?": where it was as that began;
+            # "where did I leave it?": where it was as that ended
             events = [
                 e
                 for e in self.events()
@@ -1384,7 +1396,7 @@ class _Solver:
             ]
             if events:
                 event = self.pick_event(events, r)
-                t = event.end
+                t = event.start - 1 if a.stranded == "from" else event.end
                 r.nodes_used.append(event.id)
             else:
                 t = self.moment()
@@ -1435,6 +1447,31 @@ class _Solver:
             r.because = (
                 f"event {_cite(event, self.tz)} is the last one of {obj.name} (node {obj.id})"
             )
+
+    def rooms_visited(self, obj: ObjectNode, r: _Result) -> None:
+        """Answer "which rooms has the drill been in?": the rooms of its room edges in the
+        window, up to the question's moment, in the order it first entered each."""
+        lo, hi = self.window() or (None, None)
+        limit = self.moment() if hi is None else min(hi, self.moment())
+        stays = sorted(
+            (
+                e
+                for e in self.graph.parent_edges(obj.id)
+                if e.parent in self.graph.rooms
+                and e.start <= limit
+                and (lo is None or e.end is None or e.end >= lo)
+            ),
+            key=lambda e: e.start,
+        )
+        if not stays:
+            raise _UnanswerableError(f"no room of {obj.name} was observed in the time asked about")
+        rooms = list(dict.fromkeys(e.parent for e in stays))
+        names = [_spoken(self.graph.rooms[room].name) for room in rooms]
+        r.text = ", ".join(names)
+        r.nodes_used += [obj.id, *rooms]
+        r.edges_used += [e.id for e in stays]
+        r.because = f"{obj.name} (node {obj.id}) was in {r.text} by its room edges"
+        self.trace.append(f"room edges of {obj.name} -> {_short([e.id for e in stays])}")
 
     def _first_seen(self, obj: ObjectNode) -> int | None:
         """Return when the memory first knew where ``obj`` was: its first position, room or

@@ -703,6 +703,13 @@ class Analyzer:
                 continue  # "added together", and its particle after it
             if tok.text in ("over", "throughout", "across") and nxt in _WH:
                 continue  # "over what time span": the question's own preposition
+            if (
+                tok.text in _DAY_KINDS
+                and nxt == "day"
+                and i > 0
+                and tokens[i - 1].text in ("every", "each")
+            ):
+                continue  # "every school day" is every day
             if (lem, nxt) in _PHRASAL:
                 # "leaving with something" is taking it away; "get rid of" is throwing away
                 for part in _PHRASAL[(lem, nxt)]:
@@ -971,7 +978,7 @@ class Analyzer:
             elif word in _ORDER_LAST and a.order is None and a.nth is None:
                 a.order = "last"
             # ("every morning" is read with its part of the day in ``analyze``)
-            every_day = word in ("every", "each") and nxt in ("day", "single")
+            every_day = word in ("every", "each") and nxt in _DAY_KINDS  # "every school day"
             if every_day or word == "daily" or (word == "all" and nxt == "days"):
                 a.every = "day"
             elif word == "always" or (word in ("every", "each") and nxt in ("time", "occasion")):
@@ -1186,6 +1193,8 @@ def _copular(body: list[Token], a: Analysis) -> str | None:
     return "past" if a.copula or first in ("was", "were") else None
 
 
+_DAY_KINDS = frozenset(["day", "single", "school", "working", "work", "business", "weekday"])
+"""Words after "every" that make it "every day"."""
 _ON_ENDS = frozenset(["for", "at", "again", "this", "that", "today", "yesterday", "when", "and"])
 """Words after "put on" that leave it without an object: the idiom "put the kettle on"."""
 

@@ -468,7 +468,9 @@ def role_objects(
         placed = any(
             edge.node in (places or {})
             and edge.role
-            and role_says(edge.role, ROLE_OF_PREPOSITION.get((places or {})[edge.node], frozenset()))
+            and role_says(
+                edge.role, ROLE_OF_PREPOSITION.get((places or {})[edge.node], frozenset())
+            )
             for edge in graph.edges_of_event(ev)
         )
         for edge in graph.edges_of_event(ev):
@@ -477,11 +479,7 @@ def role_objects(
             anyrole.setdefault(edge.node, []).append(ev)
             if placed:
                 by_place.setdefault(edge.node, []).append(ev)
-            if (
-                role_words
-                and edge.role
-                and role_says(edge.role, role_words)
-            ):
+            if role_words and edge.role and role_says(edge.role, role_words):
                 by_preposition.setdefault(edge.node, []).append(ev)
             if after and index.object_words(edge.node) & after:
                 by_summary.setdefault(edge.node, []).append(ev)
