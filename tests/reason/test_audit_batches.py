@@ -42,14 +42,14 @@ FLOORS = {
     "batch_b8": 0.50,
     "batch_b9": 0.65,
     "batch_c1": 0.69,
-    "batch_c2": 0.50,
-    "batch_c3": 0.65,
+    "batch_c2": 0.54,
+    "batch_c3": 0.67,
     "batch_c4": 0.57,
     "batch_c5": 0.61,
-    "batch_c6": 0.52,
-    "batch_c7": 0.60,
+    "batch_c6": 0.55,
+    "batch_c7": 0.65,
     "batch_c8": 0.60,
-    "batch_c9": 0.55,
+    "batch_c9": 0.60,
     "batch_d1": 0.66,
     "batch_d2": 0.61,
     "batch_d3": 0.72,
@@ -57,7 +57,7 @@ FLOORS = {
     "batch_d5": 0.68,
     "batch_d6": 0.76,
     "batch_d7": 0.82,
-    "batch_d8": 0.68,
+    "batch_d8": 0.70,
 }
 """Mean score over each batch's answerable questions, as reached (first contact is lower)."""
 

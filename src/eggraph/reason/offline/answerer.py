@@ -170,6 +170,26 @@ _LEAVING = frozenset(["leave", "exit", "out"])
 """Words of an object leaving a room: "has the mug ever left the coffee room?"."""
 _PRESENT_FROM_EVENTS = 0.6
 """A present state ("is it closed now?") answered from past events, for want of a state log."""
+_RUNNING_VERBS = frozenset(
+    ["run", "operate", "boil", "heat", "print", "spin", "cook", "bake", "play"]
+)
+"""Verbs of a device working, answered from its state log when it has one."""
+_ACTIVE = "<working>"
+"""The wanted state of a device working: any state of its log but the idle ones."""
+_IDLE_STATES = frozenset(
+    [
+        "off",
+        "idle",
+        "closed",
+        "standby",
+        "stopped",
+        "done",
+        "finished",
+        "paused",
+        "ready",
+        "unplugged",
+    ]
+)
 _ROOMS_LIST = re.compile(r"\b(?:which|what|all the|list the)\s+rooms\b")
 """A question for every room a thing has been in ("which rooms has the drill been in?")."""
 _ROOM_FOR_PLACE = 0.6
@@ -284,6 +304,21 @@ class _Solver:
         """Return now for a question in the present tense with no time of its own ("is it
         still on the desk?"), else its moment."""
         return self.now if self.a.present and self.a.time.point is None else self.moment()
+
+    def _running_verb(self) -> bool:
+        """Return whether the main clause's verb only says a device worked ("how long did the
+        dishwasher run?", "how many times was the kettle boiled?"): its state log answers."""
+        concepts = self.a.main.concepts
+        return any(c.alternatives[0][0] & _RUNNING_VERBS for c in concepts) and all(
+            c.alternatives[0][0] <= _RUNNING_VERBS | PARTICLES for c in concepts
+        )
+
+    def _wanted_state(self) -> str | None:
+        """Return the state a question asks about: the one it names ("open", "on"), or any
+        working state for a verb of a device working ("run"), or None."""
+        if self.a.state is not None:
+            return _STATE_ALIASES.get(self.a.state, self.a.state)
+        return _ACTIVE if self._running_verb() else None
 
     def _motion_only(self) -> bool:
         """Return whether the main clause's words only say a thing moved or came ("come",
@@ -593,7 +628,7 @@ class _Solver:
         States are the time-variant attributes V^i (§III): a device's switching is recorded
         there even when no event summary mentions it.
         """
-        wanted = self.a.change
+        wanted = self.a.change or (_ACTIVE if self._running_verb() else None)
         if wanted is None:
             return []
         lo, hi = self.window() or (None, None)
@@ -605,8 +640,8 @@ class _Solver:
             for sample in obj.states:
                 state = sample.state.lower()
                 if (
-                    state == wanted
-                    and before != wanted
+                    _in_state(state, wanted)
+                    and (before is None or not _in_state(before, wanted))
                     and sample.t <= self.now
                     and (lo is None or sample.t >= lo)
                     and (hi is None or sample.t <= hi)
@@ -1719,15 +1754,17 @@ class _Solver:
         or the object has no history of it.
         """
         a = self.a
-        if a.state is None or a.target is None or a.target.generic:
+        if a.target is None or a.target.generic:
             return None
-        wanted = _STATE_ALIASES.get(a.state, a.state)
+        wanted = self._wanted_state()
+        if wanted is None:
+            return None
         for oid in sorted(self.target_ids(), key=lambda o: -len(self.graph.objects[o].states)):
             obj = self.graph.objects[oid]
             spans: list[tuple[int, int]] = []
             samples = [x for x in obj.states if x.t <= self.now]
             for i, sample in enumerate(samples):
-                if _STATE_ALIASES.get(sample.state.lower(), sample.state.lower()) != wanted:
+                if not _in_state(sample.state, wanted):
                     continue
                 if spans and spans[-1][1] == sample.t:
                     continue
@@ -2204,6 +2241,12 @@ def _run_around(events: Sequence[EventNode], event: EventNode) -> tuple[int, int
     while hi_i + 1 < len(events) and events[hi_i + 1].start - events[hi_i].end <= _STEP_GAP_NS:
         hi_i += 1
     return events[lo_i].start, max(e.end for e in events[lo_i : hi_i + 1])
+
+
+def _in_state(recorded: str, wanted: str) -> bool:
+    """Return whether a state log's entry is the state wanted (``_ACTIVE``: any working one)."""
+    state = _STATE_ALIASES.get(recorded.lower(), recorded.lower())
+    return state not in _IDLE_STATES if wanted == _ACTIVE else state == wanted
 
 
 def _nth(items: Sequence[_T], n: int) -> _T | None:
