@@ -24,17 +24,18 @@ BATCHES = sorted(AUDITS.glob("batch_*.json"))
 
 FLOORS = {
     "batch_a1": 0.79,
+    "batch_a10": 0.71,
     "batch_a2": 0.72,
     "batch_a3": 0.76,
     "batch_a4": 0.78,  # 0.75 was luck: 'still sitting on the table' said no for want of a 'sitting' event
     "batch_a5": 0.85,
-    "batch_a6": 0.74,
-    "batch_a7": 0.91,
+    "batch_a6": 0.78,
+    "batch_a7": 0.93,
     "batch_a8": 0.83,
-    "batch_a9": 0.74,
+    "batch_a9": 0.83,
     "batch_b1": 0.43,
     "batch_b2": 0.66,
-    "batch_b3": 0.67,
+    "batch_b3": 0.69,
     "batch_b4": 0.62,
     "batch_b5": 0.60,
     "batch_b6": 0.47,

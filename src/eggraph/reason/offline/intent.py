@@ -217,7 +217,17 @@ _SOMEONE = frozenset(
     ["anyone", "anybody", "someone", "somebody", "me", "him", "her", "them", "us", "the", "a"]
 )
 _SPAN_WORDS = frozenset(["to", "till", "until", "from"])
-_RANK_WORDS = frozenset(["longest", "shortest", "fewest", "least", "most"])
+_SIZE_RANKS = {
+    "largest": "most",
+    "greatest": "most",
+    "highest": "most",
+    "biggest": "most",
+    "smallest": "least",
+    "lowest": "least",
+}
+_AMOUNT_NOUNS = frozenset(["number", "count", "amount", "share", "total"])
+"""Nouns a size superlative ranks by count ("the largest number of events")."""
+_RANK_WORDS = frozenset(["longest", "shortest", "fewest", "least", "most", *_SIZE_RANKS])
 """Superlatives read as a rank (``Analysis.rank``), never as an activity word."""
 _QUANTIFIERS = frozenset(["every", "each", "always", "daily", "both", "all", "single"])
 """Quantifier words: they say how many occasions must hold, not what happened."""
@@ -965,6 +975,8 @@ class Analyzer:
                     a.rank = "most"
             elif word in ("least", "fewest", "rarely", "seldom", "less"):
                 a.rank = "least"
+            elif word in _SIZE_RANKS and nxt in _AMOUNT_NOUNS:
+                a.rank = _SIZE_RANKS[word]  # "the largest number of events", "the lowest count"
             elif word in ("longest",):
                 a.rank, a.rank_by = "most", "duration"
             elif word in ("shortest",):

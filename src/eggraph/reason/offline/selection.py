@@ -114,6 +114,19 @@ def involves(graph: EventGroundingGraph, event: int, objects: set[int]) -> bool:
     return any(e.node in objects for e in graph.edges_of_event(event) if e.kind == "role")
 
 
+def _involves_other(
+    graph: EventGroundingGraph, event: int, classes: set[str], objects: set[int]
+) -> bool:
+    """Return whether the event involves another object of the mention's class: then a caption
+    naming the class ("reads the book") is about that one (the yellow book), not the blue."""
+    return any(
+        e.node not in objects
+        and e.node in graph.objects
+        and graph.objects[e.node].object_class in classes
+        for e in graph.edges_of_event(event)
+    )
+
+
 def mentions_word(index: GraphIndex, event: int, mention: Mention) -> bool:
     """Return whether the event's summary or roles name the mention's class (no edge needed)."""
     doc = index.doc_of_event.get(event)
@@ -167,10 +180,16 @@ def clause_events(
         if not objects:
             return {}
         is_target = target is not None and mention is target
+        classes = {graph.objects[o].object_class for o in objects if o in graph.objects}
         scores = {
             e: s
             for e, s in scores.items()
-            if involves(graph, e, objects) or (not is_target and mentions_word(index, e, mention))
+            if involves(graph, e, objects)
+            or (
+                not is_target
+                and mentions_word(index, e, mention)
+                and not _involves_other(graph, e, classes, objects)
+            )
         }
     return scores
 
