@@ -24,7 +24,7 @@ BATCHES = sorted(AUDITS.glob("batch_*.json"))
 
 FLOORS = {
     "batch_a1": 0.79,
-    "batch_a10": 0.71,
+    "batch_a10": 0.79,
     "batch_a2": 0.72,
     "batch_a3": 0.76,
     "batch_a4": 0.78,  # 0.75 was luck: 'still sitting on the table' said no for want of a 'sitting' event
@@ -34,6 +34,7 @@ FLOORS = {
     "batch_a8": 0.83,
     "batch_a9": 0.83,
     "batch_b1": 0.43,
+    "batch_b10": 0.59,
     "batch_b2": 0.66,
     "batch_b3": 0.69,
     "batch_b4": 0.62,
@@ -43,6 +44,7 @@ FLOORS = {
     "batch_b8": 0.50,
     "batch_b9": 0.65,
     "batch_c1": 0.69,
+    "batch_c10": 0.54,
     "batch_c2": 0.54,
     "batch_c3": 0.67,
     "batch_c4": 0.57,
@@ -59,6 +61,7 @@ FLOORS = {
     "batch_d6": 0.76,
     "batch_d7": 0.82,
     "batch_d8": 0.70,
+    "batch_d9": 0.66,
 }
 """Mean score over each batch's answerable questions, as reached (first contact is lower)."""
 

@@ -110,6 +110,8 @@ class OfflineAnswerer:
             # the graph has no person nodes: a "who" can only be guessed from caption text
             result.confidence = min(result.confidence, _WHO)
             result.because += "; the graph records no people, so who it was is a guess"
+        if analysis.spelled:
+            result.because += "; read " + ", ".join(f"'{a}' as '{b}'" for a, b in analysis.spelled)
         if analysis.ignored:
             # each word the graph could not ground is something the answer may have missed
             result.confidence = min(

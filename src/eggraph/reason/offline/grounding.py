@@ -49,6 +49,7 @@ from eggraph.reason.offline.lexicon import (
     STOPWORDS,
 )
 from eggraph.reason.offline.semantic import MAX_DOCS, SemanticMatcher
+from eggraph.reason.offline.spelling import Speller
 from eggraph.reason.offline.text import lemmas_of, name_key, phrase_key
 from eggraph.reason.offline.wordnet import WordNet, default_wordnet
 
@@ -220,6 +221,7 @@ class GraphIndex:
         self.graph = graph
         self.semantic = semantic
         self.wordnet: WordNet | None = default_wordnet()
+        self._speller: Speller | None = None
         self.doc_texts: list[str] = []
         self.signature = self._signature(graph)
         self.room_keys: dict[tuple[str, ...], dict[int, float]] = {}
@@ -257,6 +259,21 @@ class GraphIndex:
             len(graph.event_edges),
             len(graph.spatial_edges),
         )
+
+    @property
+    def speller(self) -> Speller:
+        """Return the corrector of question typos against this graph's words and the lexicon
+        (made on first use: most questions are spelt right, but each is checked)."""
+        if self._speller is None:
+            words: set[str] = set(self.postings)
+            for keys in (self.object_keys, self.room_keys):
+                for key in keys:
+                    words.update(key)
+            words |= self.descriptor_vocabulary
+            for phrase in _ACTIVITY_PHRASES:
+                words.update(phrase)
+            self._speller = Speller(words, self.wordnet)
+        return self._speller
 
     def object_words(self, oid: int) -> frozenset[str]:
         """Return the nouns a caption may call an object by: its class and the words of its

@@ -457,6 +457,7 @@ class Analysis:
     change: str | None = None  # "when was it switched on": the state an object came to be in
     definite: bool = False  # the activity is a definite noun: "the refill", "that call"
     stranded: str | None = None  # a preposition ending the question: "what did I pour it into?"
+    spelled: tuple[tuple[str, str], ...] = ()  # typos read as words: ("yesturday", "yesterday")
     copula: bool = False  # "where IS the mug", "is the mug in the kitchen"
     present: bool = False  # the copula is in the present tense: "where is", not "where was"
     endpoint: str = "start"  # which end of an occasion a time question asks for
@@ -502,7 +503,7 @@ class Analyzer:
 
     def analyze(self, question: str, now: int) -> Analysis:
         """Return the ``Analysis`` of ``question`` asked at ``now`` (ns)."""
-        norm = normalize(question)
+        norm, spelled = self.index.speller.correct(normalize(question))
         tokens = tokenize(norm)
         time = parse_time(norm, now, self.index.graph.timezone)
         used = [any(a <= t.start < b for a, b in time.spans) for t in tokens]
@@ -596,6 +597,7 @@ class Analyzer:
             immediate=immediate,
             anchor_time=anchor_time,
         )
+        analysis.spelled = spelled
         if anchor_range is not None and analysis.anchor is not None:
             analysis.anchor_nth = _ordinal_in([tokens[i].text for i in range(*anchor_range)])
             kept = analysis.anchor

@@ -23,6 +23,8 @@ from functools import lru_cache
 from pathlib import Path
 
 POS_FILES = {"n": "noun", "v": "verb"}
+WORD_FILES = {"a": "adj", "r": "adv"}
+"""Parts of speech only looked up (is it a word?), never read for senses."""
 
 CONCRETE_LEXFILES = (frozenset([6, 13, 20, 27]), frozenset([5, 17]))
 """Lexicographer files of things a robot sees (lexnames(5WN)), in order of preference:
@@ -150,6 +152,10 @@ class WordNet:
                     if len(parts) >= 2:
                         table.setdefault(parts[0], parts[1])
             self._exceptions[pos] = table
+        for pos, name in WORD_FILES.items():
+            if (root / f"index.{name}").is_file():
+                self._index[pos] = _map(root / f"index.{name}")
+                self._exceptions[pos] = {}
         self.synsets = lru_cache(maxsize=1 << 14)(self._synsets)
         self.synset = lru_cache(maxsize=1 << 15)(self._synset)
 
@@ -186,6 +192,22 @@ class WordNet:
             pointers.append((sym, int(off), "n" if ppos == "n" else ppos))
         lemmas = tuple(_strip_marker(w) for w in lemmas)
         return Synset(offset, pos, int(fields[1]), lemmas, tuple(pointers), gloss.strip())
+
+    def knows(self, word: str) -> bool:
+        """Return whether ``word`` (or its dictionary form) is an English word WordNet lists,
+        as a noun, verb, adjective or adverb: what a spelling corrector must leave alone."""
+        word = word.lower()
+        for pos in self._index:
+            if self._index_line(word, pos) is not None:
+                return True
+            if pos in POS_FILES and self.base_form(word, pos) is not None:
+                return True
+        return word.endswith(("er", "est", "ly")) and any(
+            self._index_line(word[: -len(end)], pos) is not None
+            for end in ("er", "est", "ly")
+            for pos in self._index
+            if word.endswith(end)
+        )
 
     def base_form(self, word: str, pos: str) -> str | None:
         """Return the dictionary form of an inflected ``word`` ("knives" → "knife"), or None."""
