@@ -29,7 +29,14 @@ from eggraph.reason.base import Answer, Modality, unknown_value
 from eggraph.reason.offline.engine import OfflineEngine
 from eggraph.reason.offline.grounding import Concept, GraphIndex
 from eggraph.reason.offline.intent import MOTION, Analysis, Focus
-from eggraph.reason.offline.lexicon import COLOURS, MATERIALS, PARTICLES, PATTERNS, STATE_WORDS
+from eggraph.reason.offline.lexicon import (
+    COLOURS,
+    DEVICE_VERBS,
+    MATERIALS,
+    PARTICLES,
+    PATTERNS,
+    STATE_WORDS,
+)
 from eggraph.reason.offline.program import Choose, Program, Relate, Scan, compile_program
 from eggraph.reason.offline.selection import (
     anchor_events,
@@ -172,10 +179,8 @@ _LEAVING = frozenset(["leave", "exit", "out"])
 """Words of an object leaving a room: "has the mug ever left the coffee room?"."""
 _PRESENT_FROM_EVENTS = 0.6
 """A present state ("is it closed now?") answered from past events, for want of a state log."""
-_RUNNING_VERBS = frozenset(
-    ["run", "operate", "boil", "heat", "print", "spin", "cook", "bake", "play"]
-)
-"""Verbs of a device working, answered from its state log when it has one."""
+_WORKING = frozenset(["running", "on", "working", "going"])
+"""States asked about that any working state of a device log satisfies ("is it running?")."""
 _ACTIVE = "<working>"
 """The wanted state of a device working: any state of its log but the idle ones."""
 _IDLE_STATES = frozenset(
@@ -311,8 +316,8 @@ class _Solver:
         """Return whether the main clause's verb only says a device worked ("how long did the
         dishwasher run?", "how many times was the kettle boiled?"): its state log answers."""
         concepts = self.a.main.concepts
-        return any(c.alternatives[0][0] & _RUNNING_VERBS for c in concepts) and all(
-            c.alternatives[0][0] <= _RUNNING_VERBS | PARTICLES for c in concepts
+        return any(c.alternatives[0][0] & DEVICE_VERBS for c in concepts) and all(
+            c.alternatives[0][0] <= DEVICE_VERBS | PARTICLES for c in concepts
         )
 
     def _wanted_state(self) -> str | None:
@@ -330,7 +335,7 @@ class _Solver:
     def _only_the_state(self) -> bool:
         """Return whether the main clause's words only name the state asked about ("open",
         "left on"), so that the object's state log answers, not its events."""
-        words = STATE_WORDS | _BEING_SOMEWHERE | {"still", "switch", "turn"}
+        words = STATE_WORDS | _BEING_SOMEWHERE | DEVICE_VERBS | {"still", "switch", "turn"}
         return all(c.alternatives[0][0] <= words for c in self.a.main.concepts)
 
     def _only_being_somewhere(self) -> bool:
@@ -650,12 +655,17 @@ class _Solver:
                 ):
                     found.append((sample.t, obj))
                 before = state
+        if self.a.main.rooms and not self.predicate_rooms:
+            # "did anybody run the vacuum in the breakfast room?": where it was when it changed
+            rooms = asked_rooms(self.a)
+            found = [(t, obj) for t, obj in found if self.room_at(obj, t, _Result()) in rooms]
         return sorted(found, key=lambda change: (change[0], change[1].id))
 
     def _cite_changes(self, changes: list[tuple[int, ObjectNode]], r: _Result) -> str:
         r.nodes_used += list(dict.fromkeys(obj.id for _, obj in changes))
         shown = ", ".join(f"{obj.name} at {self._wall(t)}" for t, obj in changes[-3:])
-        return f"'{self.a.change}' state recorded for {shown}"
+        state = self.a.change or "working"
+        return f"'{state}' state recorded for {shown}"
 
     # -- objects ------------------------------------------------------------------------------
 
@@ -760,6 +770,14 @@ class _Solver:
                         r.confidence = min(r.confidence, 0.5)
                     r.because += f"; {'most' if a.rank == 'most' else 'fewest'}: {best} changes"
                     return sorted(chosen, key=lambda o: graph.objects[o].name)
+                picked = (
+                    _nth(changes, a.nth)
+                    if a.nth is not None
+                    else {"first": changes[0], "last": changes[-1]}.get(a.order or "")
+                )
+                if picked is not None:
+                    # "the last device I turned off": the object of that change
+                    return [picked[1].id]
                 return sorted({obj.id for _, obj in changes}, key=lambda o: graph.objects[o].name)
         events = self.events()
         used = self.objects_of(events)
@@ -1021,7 +1039,8 @@ class _Solver:
             r.because = f"no object in the graph matches '{target.text}'"
             r.confidence = 0.8
             return
-        changes = self.state_changes() if a.every is None else []
+        # ("is it running now?" asks for the state now, not whether it ever started)
+        changes = self.state_changes() if a.every is None and not a.present else []
         if changes:
             r.boolean = not a.negated
             r.because = self._cite_changes(changes, r)
@@ -1061,7 +1080,8 @@ class _Solver:
                 obj = self.one_object(r)
             state = _state_at(obj, self.moment())
             if state is not None:
-                r.boolean = (state.lower() == a.state) != a.negated
+                wanted = _ACTIVE if a.state in _WORKING else a.state
+                r.boolean = _in_state(state, wanted) != a.negated
                 r.nodes_used.append(obj.id)
                 r.because = (
                     f"{obj.name} (node {obj.id}) was '{state}' at {self._wall(self.moment())}"

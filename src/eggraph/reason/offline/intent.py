@@ -669,6 +669,7 @@ class Analyzer:
                 room_at[i] = frozenset(ids)
         # objects
         self._scan_objects(tokens, positions, taken, clause, room_at)
+        clause.mentions = _heads_of_compounds(clause.mentions)
         # residual words → concepts
         residual_lemmas: list[str] = []
         residual_texts: list[str] = []
@@ -1181,6 +1182,27 @@ def _definite_activity(tokens: list[Token], idx: list[int], clause: Clause) -> b
         and tokens[i - 1].text in ("the", "that", "this")
         for i in idx
     )
+
+
+def _heads_of_compounds(mentions: list[Mention]) -> list[Mention]:
+    """Return the mentions with each noun-noun compound read as its head: in "the dog towel"
+    the towel is meant and "dog" only says which one, so the mention of "dog" right before
+    the mention of "towel" goes (the towel's own words may still name the dog)."""
+    kept: list[Mention] = []
+    for m in mentions:
+        if (
+            kept
+            and not kept[-1].generic
+            and not m.generic
+            and kept[-1].last + 1 == m.first
+            and not (set(kept[-1].candidates) & set(m.candidates))
+            and m.text not in STATE_WORDS
+            and not m.text.endswith(("ing", "ed"))
+        ):
+            kept[-1] = m
+            continue
+        kept.append(m)
+    return kept
 
 
 def _sums(tokens: list[Token], i: int) -> bool:

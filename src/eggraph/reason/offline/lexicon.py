@@ -763,6 +763,11 @@ STATE_WORDS: frozenset[str] = frozenset(
 )
 """Operational states (time-variant attributes V^i, §III) a yes/no question may ask about."""
 
+DEVICE_VERBS: frozenset[str] = frozenset(
+    ["run", "operate", "boil", "heat", "print", "spin", "cook", "bake", "play"]
+)
+"""Verbs of a device working ("how long did the dishwasher run?"): its state log answers them,
+so they are never set aside as filler."""
 SWITCH_VERBS: frozenset[str] = frozenset(["turn", "switch", "power", "flip", "shut"])
 """Verbs that with a particle ("turn ... on", "shut off") change a device's state."""
 SWITCH_PARTICLES: dict[str, str] = {"on": "on", "off": "off", "down": "off", "up": "on"}
