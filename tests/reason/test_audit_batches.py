@@ -56,12 +56,12 @@ FLOORS = {
     "batch_d1": 0.68,
     "batch_d2": 0.65,
     "batch_d3": 0.72,
-    "batch_d4": 0.72,  # two answers right by accident: "running" was set aside as a filler
+    "batch_d4": 0.74,
     "batch_d5": 0.70,
     "batch_d6": 0.76,
     "batch_d7": 0.82,
-    "batch_d8": 0.70,
-    "batch_d9": 0.71,
+    "batch_d8": 0.65,  # "the cat fed" once read "fed" as animal feed, an object: right by accident
+    "batch_d9": 0.74,
 }
 """Mean score over each batch's answerable questions, as reached (first contact is lower)."""
 

@@ -34,7 +34,6 @@ from eggraph.reason.offline.lexicon import (
     COLOUR_FAMILY,
     COLOURS,
     CONSUMABLES,
-    DEVICE_VERBS,
     FOODS,
     HYPERNYMS,
     MATERIAL_FAMILY,
@@ -567,8 +566,6 @@ class GraphIndex:
         if len(concept.text.split()) > 1 or len(concept.alternatives[0][0]) != 1:
             return "ok"
         (word,) = concept.alternatives[0][0]
-        if word in DEVICE_VERBS:
-            return "ok"  # a device's running is read from its state log
         if word in OCCURRENCE_NOUNS or word in CATENATIVE_VERBS:
             return "ok" if self._match_docs([concept]) else "filler"
         wordnet = self.wordnet

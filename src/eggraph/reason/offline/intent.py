@@ -35,6 +35,7 @@ from eggraph.reason.offline.grounding import Concept, GraphIndex
 from eggraph.reason.offline.lexicon import (
     COLOURS,
     CONSUMABLES,
+    DEVICE_VERBS,
     LIGHT_VERBS,
     MATERIALS,
     NEGATIONS,
@@ -772,7 +773,16 @@ class Analyzer:
         kept = index.consumables(kept, light_words)
         named = {lem for m in clause.mentions if m.head for lem in m.head}
         grounded: list[Concept] = []
+        logged = any(
+            index.graph.objects[o].states
+            for m in clause.mentions
+            for o in m.candidates
+            if o in index.graph.objects
+        )
         for concept in kept:
+            if logged and concept.alternatives[0][0] <= DEVICE_VERBS:
+                grounded.append(concept)  # "how long did the dishwasher run?": its state log
+                continue
             verdict = index.ungrounded(concept)
             if verdict == "filler":
                 clause.ignored.append(concept.text)
@@ -862,13 +872,17 @@ class Analyzer:
                     and not (_after_determiner(tokens, i, index))
                 ):
                     continue  # "can" in "where can I find" is not a watering can
-                if (
-                    size == 1
-                    and (
-                        (tokens[i].text.endswith("ed") and tokens[i].lemma != tokens[i].text)
-                        or (i > 0 and tokens[i - 1].text in _PERSON_SUBJECTS)
+                if size == 1 and (
+                    (
+                        tokens[i].text.endswith("ed")
+                        and (tokens[i].lemma != tokens[i].text or _participle(tokens[i].text))
+                        and not (i > 0 and tokens[i - 1].text in _DETERMINERS)
                     )
-                    and not _after_determiner(tokens, i, index)
+                    or (
+                        i > 0
+                        and tokens[i - 1].text in _PERSON_SUBJECTS
+                        and not _after_determiner(tokens, i, index)
+                    )
                 ):
                     # "the eggs were fried", "dished up", "did somebody fry the eggs": a verb,
                     # not the fries or a dish
