@@ -84,14 +84,14 @@ def test_activity_paraphrases_find_their_events(office_graph: EventGroundingGrap
     assert "The person works on the laptop." in summaries(index.match_events(work).ids)
 
 
-def test_the_index_is_rebuilt_when_the_graph_changes(office_graph: EventGroundingGraph) -> None:
-    """A stale index is replaced: an event added later is found."""
+def test_the_index_follows_the_graph_as_it_grows(office_graph: EventGroundingGraph) -> None:
+    """A stale index is brought up to date in place: an event added later is found."""
     graph = EventGroundingGraph(TZ)
     room = graph.add_room("lab")
     engine = OfflineEngine()
     first = engine.index(graph)
     graph.add_event(0, 10, "The person solders a circuit board.", room=room.id)
-    assert engine.index(graph) is not first
+    assert engine.index(graph) is first
     assert engine.index(graph).postings["solder"]
 
 

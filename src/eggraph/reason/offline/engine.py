@@ -40,11 +40,15 @@ class OfflineEngine:
         self._cache_size = cache_size
 
     def index(self, graph: EventGroundingGraph) -> GraphIndex:
-        """Return the (possibly cached) index of ``graph``, rebuilt if the graph changed."""
+        """Return the (possibly cached) index of ``graph``, brought up to date if the graph
+        grew (new events are added in place: ``GraphIndex.refresh``)."""
         found = self._indexes.get(id(graph))
-        if found is None or found.graph is not graph or found.stale(graph):
+        if found is None or found.graph is not graph:
             found = GraphIndex(graph, self.semantic)
             self._indexes[id(graph)] = found
+            self._analyses.clear()
+        elif found.stale(graph):
+            found.refresh(graph)
             self._analyses.clear()
         return found
 

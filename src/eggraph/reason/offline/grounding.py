@@ -17,16 +17,17 @@ from __future__ import annotations
 import heapq
 import logging
 import re
-from bisect import bisect_left, bisect_right
+from bisect import bisect_left, bisect_right, insort
 from collections.abc import Callable, Collection, Iterable, Iterator, Sequence
 from dataclasses import dataclass, field
 from functools import lru_cache
+from itertools import islice
 from math import log
 
 from lemminflect import getAllLemmas
 from rapidfuzz import fuzz, process
 
-from eggraph.graph import EventGroundingGraph
+from eggraph.graph import EventGroundingGraph, EventNode
 from eggraph.reason.offline.lexicon import (
     ACTIVITY_GROUPS,
     BEVERAGES,
@@ -211,43 +212,73 @@ class EventMatch:
 
 
 class GraphIndex:
-    """The graph's vocabulary, indexed once (cache it per graph; ``stale`` says when to rebuild).
+    """The graph's vocabulary, indexed once and kept current (``refresh``) as the graph grows.
 
     Args:
         graph: the graph to index; its rooms, objects, events and edges are read, never changed.
     """
 
     def __init__(self, graph: EventGroundingGraph, semantic: SemanticMatcher | None = None) -> None:
-        self.graph = graph
         self.semantic = semantic
         self.wordnet: WordNet | None = default_wordnet()
+        self._build(graph)
+
+    def _build(self, graph: EventGroundingGraph) -> None:
+        """Index ``graph`` from scratch."""
+        self.graph = graph
         self._speller: Speller | None = None
-        self.doc_texts: list[str] = []
         self.signature = self._signature(graph)
         self.room_keys: dict[tuple[str, ...], dict[int, float]] = {}
         self.object_keys: dict[tuple[str, ...], dict[int, float]] = {}
         self.weak_object_keys: dict[tuple[str, ...], dict[int, float]] = {}
         self.objects: dict[int, ObjectEntry] = {}
         self.descriptor_vocabulary: set[str] = set()
+        self.doc_texts: list[str] = []
         self.docs: list[frozenset[str]] = []
         self.events_of_doc: list[list[int]] = []
+        self.starts_of_doc: list[list[int]] = []
         self.doc_of_event: dict[int, int] = {}
         self.objects_of_doc: dict[int, dict[int, int]] = {}
         """Per event text: object id → how many of its events involve the object (role edges)."""
         self.postings: dict[str, set[int]] = {}
+        self.vocabulary: list[str] = []
+        self.longest_event = 0
+        self.latest_end = -1
+        self._doc_ids: dict[tuple[str, ...], int] = {}
+        self._events_seen = 0
         self._build_rooms()
         self._build_objects()
-        self._build_events()
-        for events in self.events_of_doc:
-            events.sort(key=lambda ev: (graph.events[ev].start, ev))
-        self.starts_of_doc: list[list[int]] = [
-            [graph.events[ev].start for ev in events] for events in self.events_of_doc
-        ]
-        self.vocabulary: list[str] = sorted(self.postings)
-        self.max_key_len = max((len(k) for k in (*self.room_keys, *self.object_keys)), default=1)
-        durations = [e.end - e.start for e in graph.events.values()]
-        self.longest_event = max(durations, default=0)
-        self.latest_end = max((e.end for e in graph.events.values()), default=-1)
+        self._room_names = self._room_name_pattern()
+        self._add_events(list(graph.events.values()))
+
+    def refresh(self, graph: EventGroundingGraph) -> None:
+        """Bring the index up to date with ``graph`` as it is now.
+
+        A memory grows by appending events (``observe``): their texts, postings and time-sorted
+        occasions are added in place — O(new events × log n), never a rebuild — and new objects
+        re-index the objects alone (a few hundred, not the events). Anything else (another
+        graph, new rooms, whose names are cut out of every summary; an old event given a new
+        edge) rebuilds from scratch.
+        """
+        signature = self._signature(graph)
+        if signature == self.signature:
+            return
+        old = self.signature
+        new_events = list(islice(graph.events.values(), self._events_seen, None))
+        new_edges = sum(len(graph.edges_of_event(e.id)) for e in new_events)
+        if (
+            graph is not self.graph
+            or signature[1] != old[1]
+            or len(graph.events) < self._events_seen
+            or old[4] + new_edges != signature[4]
+        ):
+            self._build(graph)
+            return
+        if signature[2] != old[2]:
+            self._build_objects()
+        self._add_events(new_events)
+        self._speller = None
+        self.signature = signature
 
     @staticmethod
     def _signature(graph: EventGroundingGraph) -> tuple[int, ...]:
@@ -308,6 +339,8 @@ class GraphIndex:
         self.room_keys = {**synonyms, **exact}
 
     def _build_objects(self) -> None:
+        self.objects = {}
+        self.descriptor_vocabulary = set()
         exact: dict[tuple[str, ...], dict[int, float]] = {}
         weak: dict[tuple[str, ...], dict[int, float]] = {}
         for obj in self.graph.objects.values():
@@ -408,39 +441,60 @@ class GraphIndex:
                 for oid in ids:
                     slot[oid] = max(slot.get(oid, 0.0), KIND)
 
-    def _build_events(self) -> None:
-        doc_ids: dict[tuple[str, ...], int] = {}
-        graph = self.graph
-        # a room's name inside a summary ("to the coffee room") is a place, not an activity:
-        # its words must not make the event match "coffee"
+    def _room_name_pattern(self) -> re.Pattern[str] | None:
+        """Return the pattern of the graph's multi-word room names: a room's name inside a
+        summary ("to the coffee room") is a place, not an activity, and must not make the event
+        match "coffee"."""
         names = sorted(
-            (r.name for r in graph.rooms.values() if len(r.name.split()) > 1), key=len, reverse=True
+            (r.name for r in self.graph.rooms.values() if len(r.name.split()) > 1),
+            key=len,
+            reverse=True,
         )
-        room_names = (
-            re.compile("|".join(r"\b" + re.escape(n) + r"\b" for n in names), re.IGNORECASE)
-            if names
-            else None
-        )
-        for event in graph.events.values():
+        if not names:
+            return None
+        return re.compile("|".join(r"\b" + re.escape(n) + r"\b" for n in names), re.IGNORECASE)
+
+    def _add_events(self, events: Sequence[EventNode]) -> None:
+        """Index ``events`` (new to the index): one document per distinct text (summary and
+        roles), its postings, and its occasions kept sorted by start."""
+        graph = self.graph
+        for event in events:
             roles = sorted(e.role for e in graph.edges_of_event(event.id) if e.role)
             key = (event.summary, *roles)
-            doc = doc_ids.get(key)
+            doc = self._doc_ids.get(key)
             if doc is None:
                 doc = len(self.docs)
-                doc_ids[key] = doc
-                summary = room_names.sub(" ", event.summary) if room_names else event.summary
+                self._doc_ids[key] = doc
+                summary = (
+                    self._room_names.sub(" ", event.summary) if self._room_names else event.summary
+                )
                 lemmas = text_lemmas(summary).union(*(text_lemmas(r) for r in roles))
                 self.docs.append(lemmas)
                 self.doc_texts.append(" ".join((event.summary, *roles)))
                 self.events_of_doc.append([])
+                self.starts_of_doc.append([])
                 for lem in lemmas:
-                    self.postings.setdefault(lem, set()).add(doc)
-            self.events_of_doc[doc].append(event.id)
+                    posting = self.postings.get(lem)
+                    if posting is None:
+                        self.postings[lem] = posting = set()
+                        insort(self.vocabulary, lem)
+                    posting.add(doc)
+            # occasions in (start, id) order; appended events mostly go at the end
+            starts, occasions = self.starts_of_doc[doc], self.events_of_doc[doc]
+            at = bisect_right(starts, event.start)
+            while at and starts[at - 1] == event.start and occasions[at - 1] > event.id:
+                at -= 1
+            starts.insert(at, event.start)
+            occasions.insert(at, event.id)
             self.doc_of_event[event.id] = doc
             tally = self.objects_of_doc.setdefault(doc, {})
             for edge in graph.edges_of_event(event.id):
                 if edge.kind == "role":
                     tally[edge.node] = tally.get(edge.node, 0) + 1
+            self.longest_event = max(self.longest_event, event.end - event.start)
+            self.latest_end = max(self.latest_end, event.end)
+        self._events_seen += len(events)
+        self.max_key_len = max((len(k) for k in (*self.room_keys, *self.object_keys)), default=1)
 
     # -- rooms and objects -------------------------------------------------------------------
 
