@@ -14,7 +14,16 @@ app = typer.Typer(
     pretty_exceptions_enable=False,
 )
 
-COMMAND_MODULES: tuple[str, ...] = ("core", "sim", "build", "importers", "ask", "eval", "demo")
+COMMAND_MODULES: tuple[str, ...] = (
+    "core",
+    "sim",
+    "build",
+    "importers",
+    "ask",
+    "eval",
+    "demo",
+    "serve",
+)
 
 for _module in COMMAND_MODULES:
     importlib.import_module(f"eggraph.cli.{_module}").register(app)
