@@ -15,6 +15,7 @@ from contextlib import asynccontextmanager
 from dataclasses import dataclass, field
 from typing import Any
 
+import uvicorn
 from fastapi import FastAPI
 from starlette.types import ASGIApp
 
@@ -96,7 +97,10 @@ def open_host(location: str, settings: ServeSettings, broadcaster: Broadcaster) 
 
 
 def create_app(host: MemoryHost, settings: ServeSettings, broadcaster: Broadcaster) -> ASGIApp:
-    """Return the ASGI app serving ``host``: the API, the explorer, and the limits around them."""
+    """Return the ASGI app serving ``host``: the API, the explorer, and the limits around them.
+
+    The app owns ``host`` from here: its shutdown closes it.
+    """
     settings.check()
 
     @asynccontextmanager
@@ -104,6 +108,9 @@ def create_app(host: MemoryHost, settings: ServeSettings, broadcaster: Broadcast
         broadcaster.bind(asyncio.get_running_loop())
         yield
         broadcaster.close()
+        # here, not after uvicorn returns: on SIGTERM it re-raises the signal once it has shut
+        # down, and the process ends there
+        host.close()
 
     app = FastAPI(
         title="eggraph",
@@ -130,24 +137,32 @@ def warn_open(settings: ServeSettings) -> None:
         print(f"\033[1;31megg serve: WARNING: {line}\033[0m", file=sys.stderr)
 
 
+class Server(uvicorn.Server):
+    """uvicorn's server, ending the open event streams first when it shuts down.
+
+    uvicorn waits for open connections before it stops; a stream never ends by itself.
+    """
+
+    def __init__(self, config: uvicorn.Config, broadcaster: Broadcaster) -> None:
+        super().__init__(config)
+        self.broadcaster = broadcaster
+
+    async def shutdown(self, sockets: Any = None) -> None:
+        """End the streams, then shut down as uvicorn does."""
+        self.broadcaster.close()
+        await super().shutdown(sockets)
+
+
 def serve(
     location: str, settings: ServeSettings, *, log_level: str = "info", access_log: bool = False
 ) -> None:
     """Serve the memory at ``location`` until interrupted (Ctrl-C / SIGTERM)."""
-    import uvicorn
-
     settings.check()
     broadcaster = Broadcaster()
     host = open_host(location, settings, broadcaster)
     try:
         app = create_app(host, settings, broadcaster)
         warn_open(settings)
-
-        class Server(uvicorn.Server):
-            async def shutdown(self, sockets: Any = None) -> None:
-                broadcaster.close()  # end the open streams so shutdown need not wait for them
-                await super().shutdown(sockets)
-
         config = uvicorn.Config(
             app,
             host=settings.host,
@@ -156,6 +171,6 @@ def serve(
             timeout_graceful_shutdown=5,
             access_log=access_log,
         )
-        Server(config).run()
+        Server(config, broadcaster).run()
     finally:
         host.close()

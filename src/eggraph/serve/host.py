@@ -72,6 +72,7 @@ class MemoryHost:
         self.on_events = on_events
         self._executor = ThreadPoolExecutor(max_workers=1, thread_name_prefix="egg-memory")
         self._memories: dict[str, Memory] = {}
+        self._closed = False
         self.memory: Memory = self._executor.submit(self._open, location, timezone).result()
         self.read_only = not hasattr(self.memory, "observe_many")
 
@@ -143,7 +144,10 @@ class MemoryHost:
         return list(added)
 
     def close(self) -> None:
-        """Close the store (on its own thread) and stop the worker."""
+        """Close the store (on its own thread) and stop the worker; again, do nothing."""
+        if self._closed:
+            return
+        self._closed = True
         closer = getattr(self.memory, "close", None)
         if closer is not None:
             self._executor.submit(closer).result()
