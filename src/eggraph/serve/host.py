@@ -163,3 +163,7 @@ def _parse(index: int, record: Mapping[str, Any]) -> EventObservation:
         return parse_record(record)
     except DatasetError as err:
         raise BadRecordError(err.message, index=index, field=err.field) from None
+    except UnicodeError:  # a lone surrogate ("\ud800") in a string: JSON allows it, UTF-8 not
+        raise BadRecordError("a string that is not valid Unicode", index=index) from None
+    except RecursionError:
+        raise BadRecordError("nested too deeply", index=index) from None

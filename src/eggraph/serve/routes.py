@@ -11,11 +11,12 @@ from __future__ import annotations
 
 import json
 import time
+from collections.abc import Callable
 from importlib.metadata import version
 from typing import Annotated, Any, Literal
 
 from fastapi import APIRouter, Depends, HTTPException, Query, Request
-from fastapi.responses import StreamingResponse
+from fastapi.responses import Response, StreamingResponse
 from pydantic import BaseModel, ConfigDict, Field
 
 from eggraph.errors import EggError, LookupFailed
@@ -24,6 +25,9 @@ from eggraph.serve import payloads
 from eggraph.serve.host import BadRecordError, MemoryHost, ReadOnlyError
 from eggraph.serve.security import Policy
 from eggraph.serve.stream import Broadcaster, Full
+
+VERSION = version("eggraph")
+"""The installed version, read once (``importlib.metadata`` parses the METADATA file each call)."""
 
 MAX_QUESTION = 2000
 """The longest question accepted (characters): longer is no question a robot asks."""
@@ -74,18 +78,28 @@ def api_router(host: MemoryHost, policy: Policy, broadcaster: Broadcaster) -> AP
     read = [Depends(reader)]
     summary_cache: dict[str, Any] = {}
 
-    async def call(fn: Any, *args: Any) -> Any:
+    async def respond(make: Callable[[], dict[str, Any]]) -> Response:
+        """Run ``make`` on the memory's thread and send its JSON (encoded there too).
+
+        A plain ``json.dumps`` of the built dict: FastAPI's own encoder walks every value of a
+        large answer or page again, at several times the cost.
+        """
+
+        def run() -> bytes:
+            return json.dumps(make(), ensure_ascii=False, separators=(",", ":")).encode()
+
         try:
-            return await host.call(fn, *args)
+            body = await host.call(run)
         except EggError as err:
             raise _http(err) from None
+        return Response(body, media_type="application/json")
 
     @router.get("/health", tags=["memory"])
     async def health() -> dict[str, Any]:
         """Say the server is up, what holds the memory and whether it takes writes."""
         return {
             "status": "ok",
-            "version": version("eggraph"),
+            "version": VERSION,
             "engine": host.engine,
             "read_only": host.read_only,
         }
@@ -109,6 +123,10 @@ def api_router(host: MemoryHost, policy: Policy, broadcaster: Broadcaster) -> AP
         except (json.JSONDecodeError, UnicodeDecodeError) as err:
             raise HTTPException(
                 422, [{"loc": ["body"], "msg": f"not JSON: {err}", "type": "json_invalid"}]
+            ) from None
+        except RecursionError:
+            raise HTTPException(
+                422, [{"loc": ["body"], "msg": "nested too deeply", "type": "json_invalid"}]
             ) from None
         batch = body if isinstance(body, list) else [body]
         if not batch:
@@ -139,7 +157,7 @@ def api_router(host: MemoryHost, policy: Policy, broadcaster: Broadcaster) -> AP
             str | None, Query(description="text, binary, node, time_point, … (default detected).")
         ] = None,
         reasoner: Annotated[str | None, Query(description="One of the served reasoners.")] = None,
-    ) -> dict[str, Any]:
+    ) -> Response:
         """Answer a question (§V-B): value, modality, confidence, evidence, explanation, program."""
 
         def answer() -> dict[str, Any]:
@@ -160,11 +178,10 @@ def api_router(host: MemoryHost, policy: Policy, broadcaster: Broadcaster) -> AP
             out["elapsed_ms"] = round((time.perf_counter() - began) * 1000, 3)
             return out
 
-        answered: dict[str, Any] = await call(answer)
-        return answered
+        return await respond(answer)
 
     @router.post("/prune", tags=["reasoning"], dependencies=read)
-    async def prune(request: PruneRequest) -> dict[str, Any]:
+    async def prune(request: PruneRequest) -> Response:
         """Prune G to G_Q with the staged strategy (§V-B) and return G_Q as a graph document."""
 
         def run() -> dict[str, Any]:
@@ -211,8 +228,7 @@ def api_router(host: MemoryHost, policy: Policy, broadcaster: Broadcaster) -> AP
                 "graph": json.loads(text),
             }
 
-        pruned: dict[str, Any] = await call(run)
-        return pruned
+        return await respond(run)
 
     @router.get("/events", tags=["memory"], dependencies=read)
     async def get_events(
@@ -223,7 +239,7 @@ def api_router(host: MemoryHost, policy: Policy, broadcaster: Broadcaster) -> AP
         robot: Annotated[str | None, Query(max_length=200)] = None,
         offset: Annotated[int, Query(ge=0)] = 0,
         limit: Annotated[int, Query(ge=1, le=payloads.MAX_PAGE)] = 100,
-    ) -> dict[str, Any]:
+    ) -> Response:
         """Return a page of the events overlapping a window, in a room, with an object, by a robot."""
 
         def select() -> dict[str, Any]:
@@ -239,8 +255,7 @@ def api_router(host: MemoryHost, policy: Policy, broadcaster: Broadcaster) -> AP
                 limit=limit,
             )
 
-        page: dict[str, Any] = await call(select)
-        return page
+        return await respond(select)
 
     @router.get("/objects", tags=["memory"], dependencies=read)
     async def get_objects(
@@ -249,24 +264,22 @@ def api_router(host: MemoryHost, policy: Policy, broadcaster: Broadcaster) -> AP
         ] = None,
         offset: Annotated[int, Query(ge=0)] = 0,
         limit: Annotated[int, Query(ge=1, le=payloads.MAX_PAGE * 10)] = 1000,
-    ) -> dict[str, Any]:
+    ) -> Response:
         """Return a page of objects with their position and room at a time (the floor plan's)."""
 
         def select() -> dict[str, Any]:
             graph = host.graph
             return payloads.objects_at(graph, payloads.parse_time(graph, at, "at"), offset, limit)
 
-        page: dict[str, Any] = await call(select)
-        return page
+        return await respond(select)
 
     @router.get("/objects/{name}", tags=["memory"], dependencies=read)
-    async def get_object(name: str) -> dict[str, Any]:
+    async def get_object(name: str) -> Response:
         """Return an object (name or id): attributes, position and state histories, its events."""
-        found: dict[str, Any] = await call(lambda: payloads.object_json(host.graph, name))
-        return found
+        return await respond(lambda: payloads.object_json(host.graph, name))
 
     @router.get("/summary", tags=["memory"], dependencies=read)
-    async def summary() -> dict[str, Any]:
+    async def summary() -> Response:
         """Return counts, time span, timezone, robots and rooms with their extents."""
 
         def make() -> dict[str, Any]:
@@ -278,8 +291,7 @@ def api_router(host: MemoryHost, policy: Policy, broadcaster: Broadcaster) -> AP
             value: dict[str, Any] = summary_cache["value"]
             return {**value, "read_only": host.read_only, "reasoners": list(host.reasoners)}
 
-        made: dict[str, Any] = await call(make)
-        return made
+        return await respond(make)
 
     @router.get("/stream", tags=["memory"], dependencies=read)
     async def stream() -> StreamingResponse:
