@@ -121,7 +121,7 @@ def test_a_client_that_leaves_mid_body_does_not_hurt_the_server(
 def test_a_client_over_the_rate_gets_429_with_retry_after(
     running: Callable[..., Running], store: Path
 ) -> None:
-    server = running(store, settings(rate=1.0, burst=5))
+    server = running(store, settings(rate=0.1, burst=5))
     with httpx.Client() as client:
         codes = [client.get(f"{server.url}/v1/health").status_code for _ in range(8)]
         assert codes[:5] == [200] * 5

@@ -243,49 +243,85 @@ def evidence_kinds(
     Node and edge ids are separate spaces that ``Answer.evidence`` holds together, so an id
     alone does not say which it is. The offline reasoner's explanation ends with a citation
     that does — "(nodes 5, 0, 11; edges 13, 15)" — and is read when present; otherwise (a
-    reasoner that cites none) every id is taken as a node's. ``seen_in`` adds, for evidence
-    objects, the latest event at or before ``now`` that involved each: where an answer rests on
-    a position, that is the observation behind it.
+    reasoner that cites none) every id is taken as a node's. When no event is cited,
+    ``seen_in`` adds, for the first evidence objects, the latest event at or before ``now``
+    that involved each: where an answer rests on a position, that is the observation behind it.
     """
     nodes, edges = list(ids), []
     cited = _CITATION.search(explanation)
     if cited and (cited.group(1) or cited.group(2)):
         nodes = _numbers(cited.group(1))
         edges = _numbers(cited.group(2))
-    kinds: dict[str, list[int]] = {
-        "events": [i for i in nodes if i in graph.events],
-        "objects": [i for i in nodes if i in graph.objects],
-        "rooms": [i for i in nodes if i in graph.rooms],
-        "event_edges": [i for i in edges if i in graph.event_edges],
-        "spatial_edges": [i for i in edges if i in graph.spatial_edges],
-        "seen_in": [],
+    # dicts as ordered sets: an answer over a year can cite thousands of events
+    found: dict[str, dict[int, None]] = {
+        "events": dict.fromkeys(i for i in nodes if i in graph.events),
+        "objects": dict.fromkeys(i for i in nodes if i in graph.objects),
+        "rooms": dict.fromkeys(i for i in nodes if i in graph.rooms),
+        "spatial_edges": dict.fromkeys(i for i in edges if i in graph.spatial_edges),
+        "seen_in": {},
     }
-    for i in kinds["event_edges"]:
+    found["event_edges"] = dict.fromkeys(
+        i for i in edges if i not in graph.spatial_edges and i in graph.event_edges
+    )
+    for i in found["event_edges"]:
         role = graph.event_edges[i]
-        _add(kinds["events"], role.event)
+        found["events"][role.event] = None
         if role.node in graph.objects:
-            _add(kinds["objects"], role.node)
-    for i in kinds["spatial_edges"]:
+            found["objects"][role.node] = None
+    for i in found["spatial_edges"]:
         inclusion = graph.spatial_edges[i]
         for end in (inclusion.parent, inclusion.child):
-            _add(kinds["objects" if end in graph.objects else "rooms"], end)
+            found["objects" if end in graph.objects else "rooms"][end] = None
+    if not found["events"]:
+        for obj in list(found["objects"])[:SEEN_IN]:
+            last = _seen_in(graph, obj, now)
+            if last is not None:
+                found["seen_in"][last] = None
+    return {kind: list(ids) for kind, ids in found.items()}
+
+
+SEEN_IN = 5
+"""Evidence objects whose last sighting is looked up."""
+
+
+def _seen_in(graph: EventGroundingGraph, obj: int, now: int) -> int | None:
+    """Return the event that recorded ``obj``'s last position at or before ``now``, if any.
+
+    A position sample is taken at an event's first or last frame, so the event overlaps the
+    sample's instant: the time index finds it in O(log n + k), where walking the object's
+    events would cost thousands of steps for a mug used every day.
+    """
+    sample = graph.objects[obj].position_at(now)
+    if sample is None:
+        return None
     events = graph.events
-    for obj in kinds["objects"]:
-        before = [e for e in graph.events_of(obj) if events[e].start <= now]
-        if before:
-            last = max(before, key=lambda e: (events[e].end, e))
-            if last not in kinds["events"]:
-                _add(kinds["seen_in"], last)
-    return kinds
+    involved = [
+        e for e in graph.events_overlapping(sample.t, sample.t) if obj in graph.objects_of_event(e)
+    ]
+    return max(involved, key=lambda e: (events[e].end, e), default=None)
+
+
+EVIDENCE_EVENTS = 100
+"""Evidence events an answer sends in full (``evidence_events``); ``evidence_span`` covers all."""
+
+
+def evidence_events(graph: EventGroundingGraph, kinds: dict[str, list[int]]) -> dict[str, Any]:
+    """Return the first ``EVIDENCE_EVENTS`` evidence events in full and the span of all of them.
+
+    A client lighting up the evidence needs each shown event and the window that holds them
+    all; rendering every one of a count over a year's events would cost more than the answer.
+    """
+    ids = [*kinds["events"], *kinds["seen_in"]]
+    events = [graph.events[i] for i in ids]
+    span = [min(e.start for e in events), max(e.end for e in events)] if events else None
+    return {
+        "evidence_events": [event_json(graph, e) for e in events[:EVIDENCE_EVENTS]],
+        "evidence_span": span,
+    }
 
 
 def _numbers(text: str | None) -> list[int]:
     return [int(n) for n in re.findall(r"\d+", text)] if text else []
-
-
-def _add(ids: list[int], i: int) -> None:
-    if i not in ids:
-        ids.append(i)
 
 
 def subgraph(view: View) -> EventGroundingGraph:

@@ -169,10 +169,7 @@ def api_router(host: MemoryHost, policy: Policy, broadcaster: Broadcaster) -> AP
             out = result.to_json()
             kinds = payloads.evidence_kinds(graph, result.evidence, result.explanation, moment)
             out["evidence_by_kind"] = kinds
-            out["evidence_events"] = [
-                payloads.event_json(graph, graph.events[i])
-                for i in (*kinds["events"], *kinds["seen_in"])
-            ]
+            out.update(payloads.evidence_events(graph, kinds))
             out["now"] = moment
             out["reasoner"] = reasoner or host.reasoner
             out["elapsed_ms"] = round((time.perf_counter() - began) * 1000, 3)

@@ -10,6 +10,7 @@ const AXIS = 26;       // px of the time axis
 const GUTTER = 118;    // px of room labels
 const PAGE = 1000;     // events per request (the API's most)
 const MAX_PAGES = 5;   // the timeline draws at most PAGE * MAX_PAGES events of a window
+const CHIPS = 12;      // evidence chips shown per kind before "+N more"
 
 const state = {
   summary: null,
@@ -618,34 +619,30 @@ function showAnswer(answer) {
   const chips = $("answer-evidence");
   chips.replaceChildren();
   const all = [...kinds.events.map((id) => [id, false]), ...kinds.seen_in.map((id) => [id, true])];
-  for (const [id, seen] of all) {
+  for (const [id, seen] of all.slice(0, CHIPS)) {
     const chip = html("button", seen ? `seen in event ${id}` : `event ${id}`, seen ? "seen" : "");
     chip.type = "button";
     chip.addEventListener("click", () => focusEvent(id));
     chips.append(chip);
   }
-  for (const id of kinds.objects) {
+  if (all.length > CHIPS) chips.append(html("span", `+${(all.length - CHIPS).toLocaleString()} more events`, "muted"));
+  for (const id of kinds.objects.slice(0, CHIPS)) {
     const obj = state.objects.find((o) => o.id === id);
     const chip = html("button", obj ? obj.name : `object ${id}`);
     chip.type = "button";
     chip.addEventListener("click", () => obj && selectObject(obj.name));
     chips.append(chip);
   }
-  revealEvidence(answer.evidence_events, answer.now).catch(showError);
+  revealEvidence(answer.evidence_span, answer.now).catch(showError);
 }
 
-async function revealEvidence(events, now) {
+async function revealEvidence(span, now) {
   // widen the window to the evidence events so every highlighted one is on screen
-  const times = events.flatMap((e) => [e.start, e.end]);
-  if (times.length) {
-    const a = Math.min(...times);
-    const b = Math.max(...times);
-    if (a < state.view[0] || b > state.view[1]) {
-      const lo = Math.min(a, state.view[0]);
-      const hi = Math.max(b, state.view[1]);
-      const pad = (hi - lo) * 0.05;
-      state.view = [lo - pad, hi + pad];
-    }
+  if (span && (span[0] < state.view[0] || span[1] > state.view[1])) {
+    const lo = Math.min(span[0], state.view[0]);
+    const hi = Math.max(span[1], state.view[1]);
+    const pad = (hi - lo) * 0.05;
+    state.view = [lo - pad, hi + pad];
   }
   state.planTime = now;
   await Promise.all([loadEvents(), loadObjects()]);
