@@ -31,6 +31,7 @@ import os
 import random
 import signal
 import socket
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -230,6 +231,23 @@ def percentile(values: list[float], q: float) -> float:
     return ordered[min(len(ordered) - 1, int(q * len(ordered)))] * 1000 if ordered else float("nan")
 
 
+def probe(url: str, last: int, repeat: int = 5) -> tuple[float, float]:
+    """Return the median ask latency (ms) alone, and right after one ingest, one client."""
+    records = Records(last + 5 * 10**14, "probe")
+    auth = {"Authorization": f"Bearer {TOKEN}"}
+    alone: list[float] = []
+    after: list[float] = []
+    with httpx.Client(base_url=url, timeout=600) as client:
+        for _ in range(repeat):
+            for times in (alone, after):
+                if times is after:
+                    client.post("/v1/events", json=records.next(), headers=auth)
+                began = time.perf_counter()
+                client.get("/v1/ask", params={"q": "Where is the red mug?"})
+                times.append((time.perf_counter() - began) * 1000)
+    return statistics.median(alone), statistics.median(after)
+
+
 # -- fuzz ------------------------------------------------------------------------------------
 
 
@@ -420,7 +438,10 @@ def kill_trial(db: Path, server: Server, last: int, trial: int) -> dict[str, Any
             asyncio.create_task(write_until_killed(server.url, records, acknowledged, stop))
             for _ in range(4)
         ]
-        await asyncio.sleep(random.uniform(1.0, 4.0))
+        deadline = time.monotonic() + 120
+        while not acknowledged and time.monotonic() < deadline:
+            await asyncio.sleep(0.05)
+        await asyncio.sleep(random.uniform(0.5, 3.0))
         server.kill()
         stop.set()
         await asyncio.gather(*writers)
@@ -462,6 +483,13 @@ def main() -> None:
     ]
     try:
         httpx.get(f"{server.url}/v1/ask", params={"q": "Where is the red mug?"}, timeout=600)
+        alone, after = probe(server.url, last)
+        rows.append(
+            (
+                "one client: ask / ask right after an ingest",
+                f"{alone:.0f} / {after:.0f} ms (medians of 5)",
+            )
+        )
         for label, share in (("90 % ask / 10 % ingest", args.ask_share), ("asks only", 1.0)):
             seen = asyncio.run(
                 load(

@@ -117,6 +117,17 @@ def test_events_page_through_everything_in_start_order(
     assert len({e["id"] for e in seen}) == 30
 
 
+def test_a_spread_page_samples_the_whole_window(
+    running: Callable[..., Running], store: Path
+) -> None:
+    server = running(store)
+    everything = httpx.get(f"{server.url}/v1/events", params={"limit": 100}).json()["events"]
+    page = httpx.get(f"{server.url}/v1/events", params={"limit": 5, "spread": "true"}).json()
+    assert page["total"] == 30
+    assert page["next_offset"] is None
+    assert [e["id"] for e in page["events"]] == [everything[k * 6]["id"] for k in range(5)]
+
+
 def test_events_filter_by_window_room_object_and_robot(
     running: Callable[..., Running], store: Path
 ) -> None:

@@ -130,7 +130,9 @@ def warn_open(settings: ServeSettings) -> None:
     if settings.no_auth:
         lines.append(f"--no-auth: ANYONE WHO CAN REACH {url} CAN WRITE TO THIS MEMORY.")
     elif settings.token is None:
-        lines.append("no token set: writes are refused (set EGG_TOKEN, or --no-auth).")
+        lines.append(
+            "no token set: writes are refused (set the --token-env variable, or --no-auth)."
+        )
     if settings.host not in LOOPBACK and not settings.token_reads:
         lines.append(f"listening on {settings.host}: anyone on the network can READ this memory.")
     for line in lines:

@@ -64,12 +64,15 @@ def select_events(
     robot: str | None,
     offset: int,
     limit: int,
+    spread: bool = False,
 ) -> dict[str, Any]:
     """Return one page of the events overlapping [start, end] in ``room``, with ``obj``, by ``robot``.
 
     Events are in start order (then id), so pages are stable while the memory grows at its
     end. The candidates start from the narrowest index — the room's or the object's events,
-    else the time index — and the other filters test each.
+    else the time index — and the other filters test each. ``spread`` makes the page ``limit``
+    events spread evenly over everything that matches (a zoomed-out timeline's sample)
+    instead of the ``limit`` after ``offset``.
     """
     if limit < 1 or limit > MAX_PAGE:
         raise EggError(f"limit must be 1..{MAX_PAGE}, got {limit}", field="limit")
@@ -93,8 +96,13 @@ def select_events(
         chosen = [events[i] for i in graph.events_overlapping(start, end)]
     if robot is not None:
         chosen = [e for e in chosen if e.has_attributes and e.attributes.get(ROBOT) == robot]
-    page = chosen[offset : offset + limit]
-    after = offset + len(page)
+    if spread and len(chosen) > limit:
+        step = len(chosen) / limit
+        page = [chosen[int(k * step)] for k in range(limit)]
+        offset, after = 0, len(chosen)
+    else:
+        page = chosen[offset : offset + limit]
+        after = offset + len(page)
     return {
         "total": len(chosen),
         "offset": offset,

@@ -60,6 +60,38 @@ class PruneRequest(BaseModel):
     format: Literal["native", "reference"] = "native"
 
 
+_RECORD_SCHEMA: dict[str, Any] = {
+    "type": "object",
+    "description": "One observed event: a line of the simulator's observations.jsonl.",
+    "required": ["batch", "event", "start", "end", "location", "poses", "objects"],
+    "properties": {
+        "batch": {"type": "string"},
+        "event": {"type": "string", "description": "With batch, the event's source key."},
+        "start": {"type": "integer", "description": "ns since the epoch (UTC)"},
+        "end": {"type": "integer", "description": "ns, >= start"},
+        "location": {"type": "string", "description": "The room's name."},
+        "event_description": {"type": "string"},
+        "poses": {
+            "type": "array",
+            "items": {
+                "type": "object",
+                "required": ["timestamp", "camera_odom"],
+                "description": "camera_odom/base_odom: [[x, y, z], [qx, qy, qz, qw]], map frame",
+            },
+        },
+        "objects": {
+            "type": "object",
+            "description": "name → {object_class, description (its role), first_position, "
+            "last_position ([x, y, z] m or null), first_timestamp, last_timestamp (ns)}",
+        },
+    },
+}
+RECORDS_SCHEMA: dict[str, Any] = {
+    "oneOf": [_RECORD_SCHEMA, {"type": "array", "items": _RECORD_SCHEMA, "minItems": 1}]
+}
+"""``POST /v1/events``'s body for the OpenAPI page (the route validates with the ingest schema)."""
+
+
 def _http(err: EggError) -> HTTPException:
     status = 404 if isinstance(err, LookupFailed) else 422
     return HTTPException(status, {"field": err.field, "message": err.message})
@@ -104,7 +136,17 @@ def api_router(host: MemoryHost, policy: Policy, broadcaster: Broadcaster) -> AP
             "read_only": host.read_only,
         }
 
-    @router.post("/events", tags=["memory"], dependencies=[Depends(writer)])
+    @router.post(
+        "/events",
+        tags=["memory"],
+        dependencies=[Depends(writer)],
+        openapi_extra={
+            "requestBody": {
+                "required": True,
+                "content": {"application/json": {"schema": RECORDS_SCHEMA}},
+            }
+        },
+    )
     async def post_events(
         request: Request,
         robot: Annotated[
@@ -236,6 +278,9 @@ def api_router(host: MemoryHost, policy: Policy, broadcaster: Broadcaster) -> AP
         robot: Annotated[str | None, Query(max_length=200)] = None,
         offset: Annotated[int, Query(ge=0)] = 0,
         limit: Annotated[int, Query(ge=1, le=payloads.MAX_PAGE)] = 100,
+        spread: Annotated[
+            bool, Query(description="A page spread evenly over all matches, not the first.")
+        ] = False,
     ) -> Response:
         """Return a page of the events overlapping a window, in a room, with an object, by a robot."""
 
@@ -250,6 +295,7 @@ def api_router(host: MemoryHost, policy: Policy, broadcaster: Broadcaster) -> AP
                 robot=robot,
                 offset=offset,
                 limit=limit,
+                spread=spread,
             )
 
         return await respond(select)

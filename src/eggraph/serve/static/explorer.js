@@ -9,7 +9,7 @@ const ROW_MAX = 90;
 const AXIS = 26;       // px of the time axis
 const GUTTER = 118;    // px of room labels
 const PAGE = 1000;     // events per request (the API's most)
-const MAX_PAGES = 5;   // the timeline draws at most PAGE * MAX_PAGES events of a window
+const MAX_PAGES = 5;   // more events than PAGE * MAX_PAGES in a window are drawn as a spread sample
 const CHIPS = 12;      // evidence chips shown per kind before "+N more"
 
 const state = {
@@ -19,6 +19,7 @@ const state = {
   roomIndex: new Map(),
   events: [],          // events of the visible window
   eventTotal: 0,
+  sampled: false,      // state.events is a spread sample of eventTotal
   view: [0, 1],        // visible window [t0, t1] in ns (as Numbers: ~256 ns precision is plenty)
   span: [0, 1],
   planTime: null,      // null: latest
@@ -164,19 +165,26 @@ let eventsRequest = 0;
 async function loadEvents() {
   const ticket = ++eventsRequest;
   const [t0, t1] = state.view;
-  let offset = 0;
-  const events = [];
-  let total = 0;
-  for (let page = 0; page < MAX_PAGES; page++) {
-    const got = await api("/v1/events", { start: ns(t0), end: ns(t1), offset, limit: PAGE });
+  const window = { start: ns(t0), end: ns(t1), limit: PAGE };
+  let got = await api("/v1/events", { ...window, offset: 0 });
+  if (ticket !== eventsRequest) return;
+  const events = got.events;
+  state.sampled = false;
+  if (got.total > PAGE * MAX_PAGES) {
+    // too many to draw one by one: a sample spread over the whole window shows where they are
+    got = await api("/v1/events", { ...window, spread: "true" });
     if (ticket !== eventsRequest) return;
-    events.push(...got.events);
-    total = got.total;
-    if (got.next_offset === null) break;
-    offset = got.next_offset;
+    events.splice(0, events.length, ...got.events);
+    state.sampled = true;
+  } else {
+    while (got.next_offset !== null) {
+      got = await api("/v1/events", { ...window, offset: got.next_offset });
+      if (ticket !== eventsRequest) return;
+      events.push(...got.events);
+    }
   }
   state.events = events;
-  state.eventTotal = total;
+  state.eventTotal = got.total;
   drawTimeline();
 }
 
@@ -257,8 +265,8 @@ function drawTimeline() {
     el("line", { x1: x, x2: x, y1: AXIS - 4, y2: height, class: "tl-cursor" }, svg);
   }
   const shown = state.events.length;
-  $("tl-count").textContent = shown < state.eventTotal
-    ? `${shown.toLocaleString()} of ${state.eventTotal.toLocaleString()} events`
+  $("tl-count").textContent = state.sampled
+    ? `${shown.toLocaleString()} of ${state.eventTotal.toLocaleString()} events (a spread sample; zoom in)`
     : `${shown.toLocaleString()} events`;
 }
 
