@@ -491,6 +491,8 @@ def main() -> None:
             )
         )
         for label, share in (("90 % ask / 10 % ingest", args.ask_share), ("asks only", 1.0)):
+            # the index the previous phase's ingests made stale is rebuilt before timing starts
+            httpx.get(f"{server.url}/v1/ask", params={"q": "Where is the red mug?"}, timeout=600)
             seen = asyncio.run(
                 load(
                     server.url,

@@ -28,6 +28,8 @@ from eggraph.serve.security import BodyLimit, Policy, RateLimit
 from eggraph.serve.stream import Broadcaster
 
 LOOPBACK = ("127.0.0.1", "localhost", "::1")
+KEEP_ALIVE = 60
+"""Seconds an idle keep-alive connection stays open."""
 
 
 @dataclass(frozen=True)
@@ -171,6 +173,9 @@ def serve(
             port=settings.port,
             log_level=log_level,
             timeout_graceful_shutdown=5,
+            # a robot or planner asking every few seconds keeps its connection (uvicorn's 5 s
+            # default closes it between questions, and a request sent as it closes fails)
+            timeout_keep_alive=KEEP_ALIVE,
             access_log=access_log,
         )
         Server(config, broadcaster).run()

@@ -92,6 +92,7 @@ function wall(t) {
 
 function tickLabel(t, step) {
   const date = new Date(t / 1e6);
+  if (step >= 365 * 86400e9) return wall(t).slice(0, 4);
   if (step >= 86400e9) return wall(t).slice(0, 10);
   if (step < 60e9) return wallFormat.format(date).slice(-8);
   return clockFormat.format(date);
@@ -199,8 +200,10 @@ function timeScale(width) {
   };
 }
 
+const YEAR = 365.25 * 86400;
 const STEPS = [1, 5, 15, 30, 60, 300, 900, 1800, 3600, 3 * 3600, 6 * 3600, 12 * 3600, 86400,
-  2 * 86400, 7 * 86400, 30 * 86400, 91 * 86400, 365 * 86400].map((s) => s * 1e9);
+  2 * 86400, 7 * 86400, 30 * 86400, 91 * 86400, YEAR, 2 * YEAR, 5 * YEAR, 10 * YEAR, 25 * YEAR,
+  50 * YEAR, 100 * YEAR].map((s) => s * 1e9);
 
 function drawTimeline() {
   const svg = $("tl-svg");
@@ -237,7 +240,10 @@ function drawTimeline() {
   const rowOf = new Map(state.rooms.map((room, i) => [room.id, i]));
 
   const group = el("g", {}, svg);
-  for (const event of state.events) {
+  // the evidence is drawn even where the window's events are a sample that left it out
+  const drawn = new Set(state.events.map((e) => e.id));
+  const extra = state.evidenceEvents.filter((e) => !drawn.has(e.id) && e.end >= t0 && e.start <= t1);
+  for (const event of [...state.events, ...extra]) {
     const row = rowOf.has(event.room_id) ? rowOf.get(event.room_id) : rows - 1;
     const x0 = Math.max(GUTTER, scale.x(event.start));
     const x1 = Math.min(width - 4, scale.x(event.end));
@@ -412,11 +418,22 @@ async function loadObjects() {
   renderObjectList();
 }
 
+const ROOM_MIN = 3.0;  // m: a room seen only at one spot is drawn this wide around it
+
+function roomBox(room) {
+  if (!room.extent) return null;
+  let [a, b, c, d] = room.extent;
+  if (c - a < ROOM_MIN) { const m = (a + c) / 2; a = m - ROOM_MIN / 2; c = m + ROOM_MIN / 2; }
+  if (d - b < ROOM_MIN) { const m = (b + d) / 2; b = m - ROOM_MIN / 2; d = m + ROOM_MIN / 2; }
+  return [a, b, c, d];
+}
+
 function planBox() {
   const xs = [];
   const ys = [];
   for (const room of state.rooms) {
-    if (room.extent) { xs.push(room.extent[0], room.extent[2]); ys.push(room.extent[1], room.extent[3]); }
+    const box = roomBox(room);
+    if (box) { xs.push(box[0], box[2]); ys.push(box[1], box[3]); }
   }
   for (const obj of state.objects) if (obj.position) { xs.push(obj.position[0]); ys.push(obj.position[1]); }
   if (state.trajectory) for (const p of state.trajectory) { xs.push(p.position[0]); ys.push(p.position[1]); }
@@ -441,8 +458,9 @@ function drawPlan() {
   const size = Math.max(x1 - x0, y1 - y0);
   const r = Math.max(0.09, size * 0.011);
   for (const room of state.rooms) {
-    if (!room.extent) continue;
-    const [a, b, c, d] = room.extent;
+    const box = roomBox(room);
+    if (!box) continue;
+    const [a, b, c, d] = box;
     const m = 0.35;
     const highlighted = state.evidence.rooms.has(room.id);
     el("rect", {
