@@ -125,13 +125,14 @@ def create_app(host: MemoryHost, settings: ServeSettings, broadcaster: Broadcast
     return BodyLimit(limited, settings.max_body)
 
 
-def warn_open(settings: ServeSettings) -> None:
+def warn_open(settings: ServeSettings, *, read_only: bool) -> None:
     """Print, loudly, what an open server lets anyone who reaches it do."""
     url = f"http://{settings.host}:{settings.port}"
     lines = []
-    if settings.no_auth:
+    # a graph file takes no writes, token or not: only reads can be open
+    if settings.no_auth and not read_only:
         lines.append(f"--no-auth: ANYONE WHO CAN REACH {url} CAN WRITE TO THIS MEMORY.")
-    elif settings.token is None:
+    elif settings.token is None and not read_only:
         lines.append(
             "no token set: writes are refused (set the --token-env variable, or --no-auth)."
         )
@@ -166,7 +167,7 @@ def serve(
     host = open_host(location, settings, broadcaster)
     try:
         app = create_app(host, settings, broadcaster)
-        warn_open(settings)
+        warn_open(settings, read_only=host.read_only)
         config = uvicorn.Config(
             app,
             host=settings.host,

@@ -439,7 +439,7 @@ function planBox() {
   if (state.trajectory) for (const p of state.trajectory) { xs.push(p.position[0]); ys.push(p.position[1]); }
   if (!xs.length) return null;
   const pad = 1.0;
-  return [Math.min(...xs) - pad, Math.min(...ys) - pad, Math.max(...xs) + pad, Math.max(...ys) + pad];
+  return [Math.min(...xs) - pad, Math.min(...ys) - pad, Math.max(...xs) + pad, Math.max(...ys) + pad + 0.6];
 }
 
 function drawPlan() {
@@ -468,7 +468,7 @@ function drawPlan() {
       fill: room.color, "fill-opacity": highlighted ? 0.2 : 0.09,
       stroke: highlighted ? "#f5a524" : room.color, "stroke-opacity": 0.7, class: "room-rect",
     }, svg);
-    const label = el("text", { x: a - m + 0.15, y: -(d + m) + 0.55, class: "room-name" }, svg);
+    const label = el("text", { x: a - m + 0.05, y: -(d + m) - 0.15, class: "room-name" }, svg);
     label.textContent = room.name;
   }
   if (state.trajectory && state.trajectory.length) {
