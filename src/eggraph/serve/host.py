@@ -7,6 +7,13 @@ another, so they are serialized by construction. The thread also owns the store'
 (SQLite's is bound to the thread that opened it). Python runs one thread of bytecode at a time
 anyway, so more threads over one graph would add contention, not throughput.
 
+Queued writes go before queued reads. An append is cheap, but the first question after any
+change pays for the reasoner's view of the new graph (the offline reasoner re-indexes the whole
+vocabulary: about 1.5 s at 10^5 events), so appends that wait together should be applied
+together and paid for once, not interleaved with questions and paid for each. A read still sees
+every write acknowledged before it was asked; after ``WRITE_STREAK`` writes in a row one read
+goes, so a flood of appends cannot starve questions.
+
 A graph file is served read-only: it has no transaction log, so an acknowledged append could not
 survive a restart; writes are refused with ``ReadOnlyError`` (the API's 405) and a store is named as
 the way to accept them.
@@ -15,8 +22,10 @@ the way to accept them.
 from __future__ import annotations
 
 import asyncio
+import threading
+from collections import deque
 from collections.abc import Callable, Mapping, Sequence
-from concurrent.futures import ThreadPoolExecutor
+from concurrent.futures import Future
 from typing import Any, TypeVar
 
 from eggraph.errors import DatasetError, EggError
@@ -27,6 +36,9 @@ from eggraph.reason.memory import Memory
 from eggraph.reason.registry import require_reasoner
 
 T = TypeVar("T")
+
+WRITE_STREAK = 64
+"""Writes the memory's thread runs in a row while reads wait, before it lets one read go."""
 
 
 class ReadOnlyError(EggError):
@@ -70,10 +82,10 @@ class MemoryHost:
         self.reasoner = reasoner
         self.reasoners = tuple(dict.fromkeys((reasoner, *reasoners)))
         self.on_events = on_events
-        self._executor = ThreadPoolExecutor(max_workers=1, thread_name_prefix="egg-memory")
+        self._worker = _Worker()
         self._memories: dict[str, Memory] = {}
         self._closed = False
-        self.memory: Memory = self._executor.submit(self._open, location, timezone).result()
+        self.memory: Memory = self._worker.submit(self._open, (location, timezone)).result()
         self.read_only = not hasattr(self.memory, "observe_many")
 
     def _open(self, location: str, timezone: str) -> Memory:
@@ -99,14 +111,12 @@ class MemoryHost:
         store = getattr(self.memory, "store", None)
         return str(store.engine.kind) if store is not None else "graph file"
 
-    async def call(self, fn: Callable[..., T], *args: Any) -> T:
-        """Run ``fn(*args)`` on the memory's thread and return its result, without blocking the loop."""
-        loop = asyncio.get_running_loop()
-        return await loop.run_in_executor(self._executor, fn, *args)
+    async def call(self, fn: Callable[..., T], *args: Any, write: bool = False) -> T:
+        """Run ``fn(*args)`` on the memory's thread and return its result, without blocking the loop.
 
-    def run(self, fn: Callable[..., T], *args: Any) -> T:
-        """Run ``fn(*args)`` on the memory's thread from outside the event loop (startup, tests)."""
-        return self._executor.submit(fn, *args).result()
+        ``write`` queues it with the writes, which go first (see the module docstring).
+        """
+        return await asyncio.wrap_future(self._worker.submit(fn, args, write=write))
 
     def memory_for(self, reasoner: str | None) -> Memory:
         """Return the memory answering with ``reasoner`` (one per name, sharing the one graph).
@@ -150,8 +160,60 @@ class MemoryHost:
         self._closed = True
         closer = getattr(self.memory, "close", None)
         if closer is not None:
-            self._executor.submit(closer).result()
-        self._executor.shutdown(wait=True)
+            self._worker.submit(closer, ()).result()
+        self._worker.stop()
+
+
+class _Worker:
+    """One thread running submitted calls in turn: queued writes first, then reads."""
+
+    def __init__(self) -> None:
+        self._ready = threading.Condition()
+        self._writes: deque[tuple[Future[Any], Callable[..., Any], tuple[Any, ...]]] = deque()
+        self._reads: deque[tuple[Future[Any], Callable[..., Any], tuple[Any, ...]]] = deque()
+        self._stopping = False
+        self._thread = threading.Thread(target=self._run, name="egg-memory", daemon=True)
+        self._thread.start()
+
+    def submit(
+        self, fn: Callable[..., T], args: tuple[Any, ...], *, write: bool = False
+    ) -> Future[T]:
+        """Queue ``fn(*args)``; return the future of its result."""
+        future: Future[T] = Future()
+        with self._ready:
+            if self._stopping:
+                raise RuntimeError("the memory's thread has stopped")
+            (self._writes if write else self._reads).append((future, fn, args))
+            self._ready.notify()
+        return future
+
+    def stop(self) -> None:
+        """Run what is queued, then end the thread."""
+        with self._ready:
+            self._stopping = True
+            self._ready.notify()
+        self._thread.join()
+
+    def _run(self) -> None:
+        streak = 0
+        while True:
+            with self._ready:
+                while not self._writes and not self._reads and not self._stopping:
+                    self._ready.wait()
+                if self._writes and (streak < WRITE_STREAK or not self._reads):
+                    future, fn, args = self._writes.popleft()
+                    streak += 1
+                elif self._reads:
+                    future, fn, args = self._reads.popleft()
+                    streak = 0
+                else:
+                    return
+            if not future.set_running_or_notify_cancel():
+                continue
+            try:
+                future.set_result(fn(*args))
+            except BaseException as err:
+                future.set_exception(err)
 
 
 def _parse(index: int, record: Mapping[str, Any]) -> EventObservation:

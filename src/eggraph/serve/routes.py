@@ -176,7 +176,7 @@ def api_router(host: MemoryHost, policy: Policy, broadcaster: Broadcaster) -> AP
                 422, [{"loc": ["body"], "msg": "an empty batch", "type": "value_error"}]
             )
         try:
-            added = await host.call(host.observe, batch, robot)
+            added = await host.call(host.observe, batch, robot, write=True)
         except ReadOnlyError as err:
             raise HTTPException(405, err.message, headers={"Allow": "GET"}) from None
         except BadRecordError as err:
