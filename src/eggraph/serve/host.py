@@ -78,7 +78,6 @@ class MemoryHost:
     ) -> None:
         for name in (reasoner, *reasoners):
             require_reasoner(name)
-        self.location = location
         self.reasoner = reasoner
         self.reasoners = tuple(dict.fromkeys((reasoner, *reasoners)))
         self.on_events = on_events

@@ -38,11 +38,6 @@ class Broadcaster:
         """Remember the loop subscribers live on (at the server's start)."""
         self._loop = loop
 
-    @property
-    def subscribers(self) -> int:
-        """Return how many streams are open."""
-        return len(self._queues)
-
     def publish(self, events: list[dict[str, Any]]) -> None:
         """Send ``events`` to every stream; callable from any thread."""
         loop = self._loop
