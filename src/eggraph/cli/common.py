@@ -57,22 +57,11 @@ def _unregistered(captioner: str) -> bool:
     return captioner not in captioner_names()
 
 
-SQLITE_HEADER = b"SQLite format 3\x00"
-
-
 def is_store(location: str) -> bool:
-    """Return whether ``location`` is a memory store (a PostgreSQL URL or a SQLite file)."""
-    from pathlib import Path
+    """Return whether ``location`` is a memory store (``eggraph.store.is_store``)."""
+    from eggraph.store import is_store as store_at
 
-    from eggraph.store import is_url
-
-    if is_url(location):
-        return True
-    try:
-        with Path(location).open("rb") as handle:
-            return handle.read(16) == SQLITE_HEADER
-    except OSError:
-        return False
+    return store_at(location)
 
 
 def load_graph(location: str, *, timezone: str = "UTC") -> EventGroundingGraph:

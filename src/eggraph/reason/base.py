@@ -63,6 +63,8 @@ class Answer:
         modality: the modality it answers in.
         confidence: 0..1; 0 means the reasoner could not answer (value is the unknown value).
         evidence: ids of the nodes and edges the answer rests on.
+        evidence_nodes, evidence_edges: the same ids sorted into nodes and edges (node and edge
+            ids are separate spaces), where the reasoner knows which is which; empty otherwise.
         explanation: one sentence citing the evidence ids.
         usage: token counts and other accounting (LLM reasoners fill it; empty offline).
         program: the question program the offline reasoner ran (``reason.offline.program``),
@@ -78,6 +80,8 @@ class Answer:
     usage: dict[str, int] = field(default_factory=dict)
     program: str = ""
     trace: tuple[str, ...] = ()
+    evidence_nodes: tuple[int, ...] = ()
+    evidence_edges: tuple[int, ...] = ()
 
     @classmethod
     def unknown(cls, modality: Modality, reason: str) -> Answer:
@@ -95,6 +99,8 @@ class Answer:
             "usage": dict(self.usage),
             "program": self.program,
             "trace": list(self.trace),
+            "evidence_nodes": list(self.evidence_nodes),
+            "evidence_edges": list(self.evidence_edges),
         }
 
 

@@ -88,7 +88,7 @@ class MemoryHost:
         self.read_only = not hasattr(self.memory, "observe_many")
 
     def _open(self, location: str, timezone: str) -> Memory:
-        from eggraph.cli.common import is_store
+        from eggraph.store import is_store
 
         if is_store(location):
             memory: Memory = Memory.open(location, create=False, reasoner=self.reasoner)

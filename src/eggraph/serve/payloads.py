@@ -15,6 +15,7 @@ from typing import Any
 from eggraph.clock import coerce_time, format_wall
 from eggraph.errors import EggError
 from eggraph.graph import ROBOT, EventGroundingGraph, EventNode, ObjectNode, View
+from eggraph.reason.base import Answer
 
 MAX_PAGE = 1000
 """The most events one ``GET /events`` page holds."""
@@ -243,21 +244,22 @@ def _extent(graph: EventGroundingGraph, room_id: int, events: list[int]) -> list
 _CITATION = re.compile(r"\((nodes [\d, ]+)?(?:; )?(edges [\d, ]+)?\)\.?\s*$")
 
 
-def evidence_kinds(
-    graph: EventGroundingGraph, ids: Iterable[int], explanation: str, now: int
-) -> dict[str, list[int]]:
+def evidence_kinds(graph: EventGroundingGraph, answer: Answer, now: int) -> dict[str, list[int]]:
     """Return an answer's evidence sorted into events, objects, rooms and edges, for highlighting.
 
     Node and edge ids are separate spaces that ``Answer.evidence`` holds together, so an id
-    alone does not say which it is. The offline reasoner's explanation ends with a citation
-    that does — "(nodes 5, 0, 11; edges 13, 15)" — and is read when present; otherwise (a
-    reasoner that cites none) every id is taken as a node's. When no event is cited,
+    alone does not say which it is: ``Answer.evidence_nodes`` and ``evidence_edges`` do, where
+    the reasoner gives them (the offline one does); else a citation at the end of the
+    explanation — "(nodes 5, 0, 11; edges 13, 15)" — is read when present; else (a reasoner
+    that cites none) every id is taken as a node's. When no event is cited,
     ``seen_in`` adds, for the first evidence objects, the latest event at or before ``now``
     that involved each: where an answer rests on a position, that is the observation behind it.
     """
-    nodes, edges = list(ids), []
-    cited = _CITATION.search(explanation)
-    if cited and (cited.group(1) or cited.group(2)):
+    nodes, edges = list(answer.evidence), []
+    cited = _CITATION.search(answer.explanation)
+    if answer.evidence_nodes or answer.evidence_edges:
+        nodes, edges = list(answer.evidence_nodes), list(answer.evidence_edges)
+    elif cited and (cited.group(1) or cited.group(2)):
         nodes = _numbers(cited.group(1))
         edges = _numbers(cited.group(2))
     # dicts as ordered sets: an answer over a year can cite thousands of events

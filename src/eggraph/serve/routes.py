@@ -209,7 +209,7 @@ def api_router(host: MemoryHost, policy: Policy, broadcaster: Broadcaster) -> AP
             began = time.perf_counter()
             result = memory.ask(q, modality=modality, now=moment)
             out = result.to_json()
-            kinds = payloads.evidence_kinds(graph, result.evidence, result.explanation, moment)
+            kinds = payloads.evidence_kinds(graph, result, moment)
             out["evidence_by_kind"] = kinds
             out.update(payloads.evidence_events(graph, kinds))
             out["now"] = moment

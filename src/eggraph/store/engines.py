@@ -59,6 +59,21 @@ def is_url(location: str | Path) -> bool:
     return str(location).startswith(("postgresql://", "postgres://"))
 
 
+SQLITE_HEADER = b"SQLite format 3\x00"
+
+
+def is_store(location: str | Path) -> bool:
+    """Return whether ``location`` is a memory store (a PostgreSQL URL or a SQLite file), not
+    a graph file: what lets every command take either."""
+    if is_url(location):
+        return True
+    try:
+        with Path(location).open("rb") as handle:
+            return handle.read(16) == SQLITE_HEADER
+    except OSError:
+        return False
+
+
 def open_engine(location: str | Path, *, create: bool) -> Engine:
     """Connect to the store at ``location``; ``create`` allows making a new SQLite file."""
     if is_url(location):

@@ -2158,10 +2158,17 @@ def _render(r: _Result, modality: Modality, a: Analysis, graph: EventGroundingGr
             modality,
             f"the question asks for {a.focus.value}, which has no {modality.value} form here",
         )
-    evidence = tuple(dict.fromkeys([*r.nodes_used, *r.edges_used]))
+    nodes = tuple(dict.fromkeys(r.nodes_used))
+    edges = tuple(dict.fromkeys(r.edges_used))
     explanation = _sentence(value, r, modality)
     return Answer(
-        value, modality, round(max(0.05, min(1.0, r.confidence)), 3), evidence, explanation
+        value,
+        modality,
+        round(max(0.05, min(1.0, r.confidence)), 3),
+        tuple(dict.fromkeys([*nodes, *edges])),
+        explanation,
+        evidence_nodes=nodes,
+        evidence_edges=edges,
     )
 
 
