@@ -13,7 +13,7 @@ from pathlib import Path
 
 import pytest
 
-from eggraph.store import Store
+from eggraph.store import Store, is_url
 from tests.store.records import make_records
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -37,10 +37,12 @@ def kill_and_check(location: str, records: Path, count: int, delay: float) -> in
     worker.send_signal(signal.SIGKILL)
     out, _ = worker.communicate()
     returned = {line.split()[0] for line in out.splitlines() if line.strip()}
-    with Store.open(location, create=False) as store:
-        assert store.integrity_problems() == []
-        held = store.known_sources("r1", "crash")
-        store.load()
+    held: set[str] = set()
+    if is_url(location) or Path(location).exists():  # a slow start can be killed before it
+        with Store.open(location, create=False) as store:
+            assert store.integrity_problems() == []
+            held = store.known_sources("r1", "crash")
+            store.load()
     assert returned <= held
     again = run_worker(location, records, "r1")
     again.communicate(timeout=300)

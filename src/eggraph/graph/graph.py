@@ -245,10 +245,18 @@ class EventGroundingGraph:
         )
         self.events[event.id] = event
         self._index_event(event)
+        # The endpoints were checked above: the edges are made and indexed here at once (one
+        # tuple for the event, not one per edge), not through ``add_event_edge``.
+        edges: list[EventEdge] = []
         if room is not None and link_room:
-            self.add_event_edge(event.id, room, "", kind="location")
+            edges.append(EventEdge(self._take_edge_id(None), event.id, room, "", "location"))
         for obj, role in (roles or {}).items():
-            self.add_event_edge(event.id, obj, role)
+            edges.append(EventEdge(self._take_edge_id(None), event.id, obj, role))
+        event._edges = tuple(edges)
+        by_node = self._edges_of_node
+        for edge in edges:
+            by_node.setdefault(edge.node, []).append(edge)
+        self.event_edges._added(edges)
         return event
 
     def add_records(

@@ -39,8 +39,14 @@ def vec3(value: Any) -> Vec3:
     A graph keeps one position per event and per history sample; reusing the caller's tuple
     instead of copying it saves 64 B each (the issue's budget is 1 KB per event).
     """
-    if type(value) is tuple and len(value) == 3 and all(type(c) is float for c in value):
-        return value
+    if (
+        type(value) is tuple
+        and len(value) == 3
+        and type(value[0]) is float
+        and type(value[1]) is float
+        and type(value[2]) is float
+    ):
+        return value  # unrolled: a generator here was a tenth of a year's build
     x, y, z = value
     return (float(x), float(y), float(z))
 
@@ -114,8 +120,16 @@ class ObjectNode:
             insort(self.states, sample, key=lambda s: s.t)
 
     def position_at(self, t: int) -> PositionSample | None:
-        """Return the latest position sample at or before ``t`` (ns), or None."""
-        i = bisect_right(self.positions, t, key=lambda s: s.t)
+        """Return the latest position sample at or before ``t`` (ns), or None.
+
+        O(1) when ``t`` is at or after one of the last few samples — the builder asks at
+        every sighting, of the frames it has just added — else a bisection.
+        """
+        positions = self.positions
+        for k in range(1, min(4, len(positions)) + 1):
+            if positions[-k].t <= t:
+                return positions[-k]
+        i = bisect_right(positions, t, key=lambda s: s.t)
         return self.positions[i - 1] if i else None
 
     def positions_within(self, start: int, end: int) -> list[PositionSample]:

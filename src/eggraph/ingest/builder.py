@@ -50,7 +50,7 @@ from eggraph.ingest.layout import CAMERA_FILE, FrameOdometry, discover, parse_od
 from eggraph.ingest.observe import EventObservation, Sighting, observe_event
 from eggraph.ingest.records import RECORDS_FILE, read_records
 from eggraph.ingest.report import BuildReport, SightingRecord, Skipped
-from eggraph.ingest.support import SupportTracker, place_from_roles, place_kind
+from eggraph.ingest.support import SupportTracker, place_from_roles, place_kind, resting_place
 from eggraph.perception.appearance import Appearance
 from eggraph.perception.camera import CameraIntrinsics, load_camera
 from eggraph.perception.captioning import (
@@ -354,22 +354,28 @@ class _Assembler:
         on it now. At the last frame a role that puts the object on a place of the event
         ("left on the table") wins over geometry, which a partial view of the place can miss.
         """
-        for obj in objects:
-            if place_kind(obj.object_class) is not None:
+        kinds = [place_kind(obj.object_class) for obj in objects]
+        for obj, kind in zip(objects, kinds, strict=True):
+            if kind is not None:
                 self.supports.furnish(obj, room.id)
-        for s, obj in zip(obs.sightings, objects, strict=True):
-            if place_kind(obj.object_class) is not None:
+        if all(kind is not None for kind in kinds):
+            return
+        # The room's furniture boxes are made once per event, not once per frame placed: they
+        # do not change while this event's sightings are placed.
+        furniture = self.supports.furniture_in(room.id)
+
+        def place_at(obj: ObjectNode, t: int) -> tuple[ObjectNode, str] | None:
+            sample = obj.position_at(t)
+            return resting_place(sample.position, furniture) if sample is not None else None
+
+        for s, obj, kind in zip(obs.sightings, objects, kinds, strict=True):
+            if kind is not None:
                 continue
             if s.first is not None:
-                self.supports.observe(obj, s.first_t, self._place_at(obj, s.first_t, room))
+                self.supports.observe(obj, s.first_t, place_at(obj, s.first_t))
             by_role = place_from_roles(obj, roles, self.graph)
             if by_role is not None or s.last is not None:
-                place = by_role or self._place_at(obj, s.last_t, room)
-                self.supports.observe(obj, s.last_t, place)
-
-    def _place_at(self, obj: ObjectNode, t: int, room: RoomNode) -> tuple[ObjectNode, str] | None:
-        sample = obj.position_at(t)
-        return self.supports.place_at(sample.position, room.id) if sample is not None else None
+                self.supports.observe(obj, s.last_t, by_role or place_at(obj, s.last_t))
 
     def _extent(self, obj: ObjectNode) -> Extent | None:
         placement = self._placement(obj)

@@ -110,12 +110,12 @@ def parse_record(record: str | Mapping[str, Any]) -> EventObservation:
 
 def _observation(line: str, digest: str) -> EventObservation:
     try:
-        record = _Record.model_validate(json.loads(line))
-    except json.JSONDecodeError as err:
-        raise DatasetError(f"malformed JSON: {err.msg}") from None
-    except ValidationError as err:
-        key, message = first_problem(err)
-        raise DatasetError(message, field=key) from None
+        # pydantic parses and validates the line in one pass (twice as fast as json.loads
+        # and then validating the objects — a year of records spent 7 s there); a bad line is
+        # read again the slow way, whose messages (Python's JSON errors) name the problem.
+        record = _Record.model_validate_json(line)
+    except ValidationError:
+        record = _validated_slowly(line)
     if record.end < record.start:
         raise DatasetError(f"end {record.end} is before start {record.start}", field="end")
     poses = tuple(
@@ -149,3 +149,14 @@ def _observation(line: str, digest: str) -> EventObservation:
         poses=poses,
         sightings=sightings,
     )
+
+
+def _validated_slowly(line: str) -> _Record:
+    """Return the record of ``line`` or raise ``DatasetError`` naming what is wrong with it."""
+    try:
+        return _Record.model_validate(json.loads(line))
+    except json.JSONDecodeError as err:
+        raise DatasetError(f"malformed JSON: {err.msg}") from None
+    except ValidationError as err:
+        key, message = first_problem(err)
+        raise DatasetError(message, field=key) from None

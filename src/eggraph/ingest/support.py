@@ -17,14 +17,15 @@ sighting's first and last frame:
 
 Everything is incremental: the state is the graph itself (the open support edges, the furniture's
 positions and placements), so ``--append`` continues where the last build stopped, and each
-sighting costs O(furniture in its room).
+event costs O(furniture in its room).
 """
 
 from __future__ import annotations
 
 import re
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass
+from functools import cache
+from typing import NamedTuple
 
 from eggraph.graph import EventGroundingGraph, ObjectNode, SpatialEdge, Vec3
 from eggraph.perception.geometry import Extent
@@ -104,8 +105,13 @@ _PREPOSITIONS = {"on": "on", "onto": "on", "upon": "on", "in": "in", "into": "in
 _WORD = re.compile(r"[a-z]+")
 
 
+@cache
 def place_kind(object_class: str) -> str | None:
-    """Return ``"surface"``, ``"rack"``, ``"container"`` or None for an object class."""
+    """Return ``"surface"``, ``"rack"``, ``"container"`` or None for an object class.
+
+    Cached: every sighting asks it of each furniture object in the room, and a dataset has a
+    few dozen classes.
+    """
     key = object_class.lower().replace(" ", "_")
     if key in SURFACES:
         return "surface"
@@ -116,9 +122,12 @@ def place_kind(object_class: str) -> str | None:
     return None
 
 
-@dataclass(frozen=True)
-class _Box:
-    """A furniture box in the map frame: footprint corners and vertical range (m)."""
+class _Box(NamedTuple):
+    """A furniture box in the map frame: footprint corners and vertical range (m).
+
+    A named tuple: every sighting makes one per furniture object of its room, and a frozen
+    dataclass took three times as long to make.
+    """
 
     lo: Vec3
     hi: Vec3
@@ -240,8 +249,8 @@ class SupportTracker:
         self.room_of[obj.id] = room
         self.rooms.setdefault(room, set()).add(obj.id)
 
-    def place_at(self, position: Vec3, room: int) -> tuple[ObjectNode, str] | None:
-        """Return where ``position`` rests in ``room`` by geometry, or None."""
+    def furniture_in(self, room: int) -> list[tuple[ObjectNode, str, _Box]]:
+        """Return the furniture of ``room`` with its kind and box, for ``resting_place``."""
         furniture: list[tuple[ObjectNode, str, _Box]] = []
         for fid in sorted(self.rooms.get(room, ())):
             obj = self.graph.objects[fid]
@@ -249,7 +258,7 @@ class SupportTracker:
             box = _box(obj, self.extent_of(obj))
             if kind is not None and box is not None:
                 furniture.append((obj, kind, box))
-        return resting_place(position, furniture)
+        return furniture
 
     def observe(self, obj: ObjectNode, t: int, place: tuple[ObjectNode, str] | None) -> None:
         """Make ``obj``'s support at ``t`` (ns) ``place``: keep, close or open its support edge.

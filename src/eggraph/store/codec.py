@@ -16,21 +16,26 @@ from eggraph.graph import ObservationPose, Pose
 
 
 def pack_poses(poses: Sequence[ObservationPose]) -> bytes:
-    """Return the bytes of ``poses``."""
+    """Return the bytes of ``poses``.
+
+    One ``struct.pack`` per section over a flat list: a year's build packs 10^5 events, and
+    generators over every coordinate cost a tenth of its store writes.
+    """
     n = len(poses)
-    bases = [p.base for p in poses if p.base is not None]
+    head: list[float | int] = [n]
+    head += [p.t for p in poses]
+    bases: list[float] = []
+    for p in poses:
+        head += p.camera.position
+        head += p.camera.orientation
+        if p.base is not None:
+            bases += p.base.position
+            bases += p.base.orientation
     return b"".join(
         (
-            struct.pack("<I", n),
-            struct.pack(f"<{n}q", *(p.t for p in poses)),
-            struct.pack(
-                f"<{7 * n}d",
-                *(c for p in poses for c in (*p.camera.position, *p.camera.orientation)),
-            ),
+            struct.pack(f"<I{n}q{7 * n}d", *head),
             bytes(p.base is not None for p in poses),
-            struct.pack(
-                f"<{7 * len(bases)}d", *(c for b in bases for c in (*b.position, *b.orientation))
-            ),
+            struct.pack(f"<{len(bases)}d", *bases),
         )
     )
 
