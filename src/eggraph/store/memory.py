@@ -20,6 +20,7 @@ from eggraph.ingest.records import parse_record
 from eggraph.ingest.report import BuildReport
 from eggraph.progress import counting_bar
 from eggraph.reason.memory import Memory
+from eggraph.store.collection import fewer_collections
 from eggraph.store.store import Source, Store
 
 Record = str | Mapping[str, Any] | EventObservation
@@ -98,6 +99,7 @@ class StoredMemory(Memory):
             self.store.write([(Source(robot, dataset, o.key, o.digest), e.id) for o, e in added])
         return [e.id for _, e in added]
 
+    @fewer_collections()
     def ingest_dataset(
         self,
         dataset: str | Path,

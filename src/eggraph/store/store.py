@@ -44,6 +44,7 @@ from eggraph.graph import (
     StateSample,
 )
 from eggraph.store.codec import pack_poses, unpack_poses
+from eggraph.store.collection import fewer_collections
 from eggraph.store.engines import Engine, open_engine
 from eggraph.store.schema import SCHEMA_VERSION, statements
 
@@ -155,7 +156,8 @@ class Store:
         self._graph = graph
         self._meta = _meta_text(graph)
         self.revision = -1
-        self._read_newer(graph, -1)
+        with fewer_collections():
+            self._read_newer(graph, -1)
         return graph
 
     def put(self, graph: EventGroundingGraph) -> None:
