@@ -19,8 +19,16 @@ issue's 1 KB-per-event budget.
 from __future__ import annotations
 
 from bisect import bisect_left, bisect_right
-from collections.abc import Callable, ItemsView, Iterable, Iterator, Mapping, Sequence, ValuesView
-from collections.abc import Set as AbstractSet
+from collections.abc import (
+    Callable,
+    Container,
+    ItemsView,
+    Iterable,
+    Iterator,
+    Mapping,
+    Sequence,
+    ValuesView,
+)
 from itertools import chain
 from operator import attrgetter
 from typing import Any
@@ -134,6 +142,7 @@ class EventGroundingGraph:
         self._starts: list[int] = []
         self._start_order: list[int] = []
         self._longest = 0
+        self._latest_end: int | None = None
         self.event_edges = EventEdgeTable(self.events)
         self._edges_of_node: dict[int, list[EventEdge]] = {}
         self._children: dict[int, list[SpatialEdge]] = {}
@@ -281,9 +290,7 @@ class EventGroundingGraph:
         node_tables = (("rooms", rooms), ("objects", objects), ("events", events))
         node_ids = [n.id for _, table in node_tables for n in table]
         unique = set(node_ids)
-        if len(unique) != len(node_ids) or not all(
-            unique.isdisjoint(table) for table in (self.rooms, self.objects, self.events)
-        ):
+        if len(unique) != len(node_ids) or any(self.has_node(i) for i in unique):
             seen = {i for i in node_ids if self.has_node(i)}
             for name, table in node_tables:
                 _check_new(table, "id", seen, name, "node id {} is already used")
@@ -294,9 +301,11 @@ class EventGroundingGraph:
             new_names = {n.name for n in table}
             if len(new_names) != len(table) or not new_names.isdisjoint(names):
                 _check_new(table, "name", set(names), name, what + " {!r} already exists")
-        room_ids = set(self.rooms).union(r.id for r in rooms)
-        spatial_ids = room_ids.union(self.objects, (o.id for o in objects))
-        event_ids = set(self.events).union(e.id for e in events)
+        # The known ids are the graph's tables and the new rows' ids, never a copy of a table:
+        # a fleet's writer adds a few records to 10^6 events at every catch-up.
+        room_ids = (self.rooms, {r.id for r in rooms})
+        spatial_ids = (*room_ids, self.objects, {o.id for o in objects})
+        event_ids = (self.events, {e.id for e in events})
         _check_rows(
             events,
             lambda e: bool(e._edges),
@@ -312,7 +321,7 @@ class EventGroundingGraph:
             lambda e: f"event ends ({e.end}) before it starts ({e.start})",
         )
         _check_known(
-            events, "room", room_ids | {None}, "events", "event room {} is not a room node"
+            events, "room", (*room_ids, {None}), "events", "event room {} is not a room node"
         )
         for end in ("parent", "child"):
             _check_known(
@@ -341,8 +350,11 @@ class EventGroundingGraph:
         )
         edge_ids = [e.id for e in spatial_edges] + [e.id for e in event_edges]
         unique = set(edge_ids)
-        if len(unique) != len(edge_ids) or not all(
-            unique.isdisjoint(table) for table in (self.spatial_edges, self.event_edges)
+        # Every used edge id is below the next one, so ids at or above it (a store's new rows)
+        # are new without consulting the event-edge id index (built on first use, O(n)).
+        if len(unique) != len(edge_ids) or any(
+            i < self._next_edge_id and (i in self.spatial_edges or i in self.event_edges)
+            for i in unique
         ):
             seen = {i for i in edge_ids if i in self.spatial_edges or i in self.event_edges}
             for name, edges in (("spatial_edges", spatial_edges), ("event_edges", event_edges)):
@@ -362,21 +374,54 @@ class EventGroundingGraph:
             if event.position is None and event.poses:
                 event.position = _mean_camera_position(event.poses)
             self.events[event.id] = event
-        # A stable sort by start of (old order, then new events) is the order one bisect_right
-        # insertion per event would give.
-        order = sorted([*map(self.events.__getitem__, self._start_order), *events], key=_start)
-        self._starts = list(map(_start, order))
-        self._start_order = list(map(_id, order))
-        self._longest = max([self._longest, *(e.end - e.start for e in events)])
+        self._index_events(events)
         for inclusion in spatial_edges:
             self._store_spatial_edge(inclusion)
+        by_event: dict[int, list[EventEdge]] = {}
         by_node = self._edges_of_node
         for edge in event_edges:
-            self._link(edge)
+            by_event.setdefault(edge.event, []).append(edge)
             by_node.setdefault(edge.node, []).append(edge)
+        for event_id, linked in by_event.items():
+            event = self.events[event_id]
+            event._edges = (*event._edges, *linked)
         self.event_edges._added(event_edges)
 
+    def _index_events(self, events: Sequence[EventNode]) -> None:
+        """Put new events into the start-time index, in place: O(k log n) for k of n events.
+
+        The order is that of a stable sort by start of (old order, then ``events``): each new
+        event, in its stable start order, goes after every indexed event that starts no later.
+        The common case — new events start after the indexed ones — only appends. Many events
+        into the middle (a fleet's writer catching up on another robot's older batch) are
+        merged in one pass instead of one list insertion each.
+        """
+        new = sorted(events, key=_start)
+        if not new:
+            return
+        starts, order = self._starts, self._start_order
+        if starts and new[0].start < starts[-1] and len(new) > len(starts) // 16:
+            merged = sorted([*map(self.events.__getitem__, order), *new], key=_start)
+            starts[:] = map(_start, merged)
+            order[:] = map(_id, merged)
+        else:
+            for event in new:
+                self._index_one(event)
+        self._longest = max(self._longest, *(e.end - e.start for e in new))
+        self._note_end(max(e.end for e in new))
+
     def _index_event(self, event: EventNode) -> None:
+        """Put one new event into the start-time index (``add_event``): O(log n)."""
+        self._index_one(event)
+        self._longest = max(self._longest, event.end - event.start)
+        self._note_end(event.end)
+
+    def _note_end(self, end: int) -> None:
+        """Keep the latest event end (``time_span``, ``last_observation``): events only grow."""
+        if self._latest_end is None or end > self._latest_end:
+            self._latest_end = end
+
+    def _index_one(self, event: EventNode) -> None:
         if not self._starts or self._starts[-1] <= event.start:
             self._starts.append(event.start)
             self._start_order.append(event.id)
@@ -384,7 +429,6 @@ class EventGroundingGraph:
             i = bisect_right(self._starts, event.start)
             self._starts.insert(i, event.start)
             self._start_order.insert(i, event.id)
-        self._longest = max(self._longest, event.end - event.start)
 
     def add_event_edge(
         self,
@@ -593,14 +637,19 @@ class EventGroundingGraph:
 
     def time_span(self) -> tuple[int, int] | None:
         """Return (earliest event start, latest event end) in ns, or None without events."""
-        if not self.events:
+        if not self.events or self._latest_end is None:
             return None
-        return self._starts[0], max(e.end for e in self.events.values())
+        return self._starts[0], self._latest_end
 
     def last_observation(self) -> int | None:
-        """Return the time of the latest observation (event end or position sample), in ns."""
-        times = [e.end for e in self.events.values()]
-        times += [o.positions[-1].t for o in self.objects.values() if o.positions]
+        """Return the time of the latest observation (event end or position sample), in ns.
+
+        O(objects): the latest event end is kept as events are added; position histories
+        belong to their objects, which the graph does not watch.
+        """
+        times = [o.positions[-1].t for o in self.objects.values() if o.positions]
+        if self._latest_end is not None:
+            times.append(self._latest_end)
         return max(times) if times else None
 
     def view(self) -> View:
@@ -654,17 +703,23 @@ def _check_new(rows: Sequence[Any], field: str, seen: set[Any], table: str, mess
 
 
 def _check_known(
-    rows: Sequence[Any], field: str, known: AbstractSet[int | None], table: str, message: str
+    rows: Sequence[Any],
+    field: str,
+    known: Sequence[Container[Any]],
+    table: str,
+    message: str,
 ) -> None:
-    """Raise ``GraphError`` at the first row whose ``field`` is not in ``known``.
+    """Raise ``GraphError`` at the first row whose ``field`` is in none of ``known``.
 
-    One set comparison answers the common all-known case; only a failure walks the rows.
+    The distinct values are looked up once each in the containers (the graph's own tables
+    and the new rows' ids), so the cost is O(new rows) however large the graph is.
     """
-    if set(map(attrgetter(field), rows)) <= known:
+    values = set(map(attrgetter(field), rows))
+    if all(any(v in c for c in known) for v in values):
         return
     for i, row in enumerate(rows):
         value = getattr(row, field)
-        if value not in known:
+        if not any(value in c for c in known):
             where = f"{table}[{i}].{field}"
             raise GraphError(message.format(value), field=where)
 
