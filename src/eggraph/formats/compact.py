@@ -36,8 +36,7 @@ import re
 from collections.abc import Iterable, Sequence
 
 from eggraph.clock import NS_PER_S, to_datetime
-from eggraph.graph import EventGroundingGraph, ObjectNode, View
-from eggraph.graph.model import ObservationPose, Pose, SpatialEdge
+from eggraph.graph import EventGroundingGraph, ObjectNode, ObservationPose, Pose, SpatialEdge, View
 
 _BARE = re.compile(r"[A-Za-z0-9_.\-]+")
 

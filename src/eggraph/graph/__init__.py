@@ -6,14 +6,12 @@ from eggraph.graph.model import (
     EventEdge,
     EventNode,
     ObjectNode,
-    ObservationPose,
-    Pose,
     PositionSample,
     RoomNode,
     SpatialEdge,
     StateSample,
-    Vec3,
 )
+from eggraph.graph.poses import ObservationPose, Pose, Vec3
 from eggraph.graph.view import View
 
 __all__ = [

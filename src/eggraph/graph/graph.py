@@ -39,12 +39,11 @@ from eggraph.graph.model import (
     EventEdge,
     EventNode,
     ObjectNode,
-    ObservationPose,
     RoomNode,
     SpatialEdge,
-    Vec3,
     vec3,
 )
+from eggraph.graph.poses import ObservationPose, Vec3
 from eggraph.graph.view import View
 
 Node = ObjectNode | RoomNode | EventNode

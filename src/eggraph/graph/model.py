@@ -26,11 +26,10 @@ from bisect import bisect_right, insort
 from dataclasses import dataclass, field
 from typing import Any
 
+from eggraph.graph.poses import ObservationPose, Vec3, pack_poses, unpack_poses
+
 ROBOT = "robot"
 """``EventNode.attributes`` key of the id of the robot that observed the event (a fleet's)."""
-
-Vec3 = tuple[float, float, float]
-Quat = tuple[float, float, float, float]
 
 
 def vec3(value: Any) -> Vec3:
@@ -49,23 +48,6 @@ def vec3(value: Any) -> Vec3:
         return value  # unrolled: a generator here was a tenth of a year's build
     x, y, z = value
     return (float(x), float(y), float(z))
-
-
-@dataclass(frozen=True, slots=True)
-class Pose:
-    """A rigid pose in the map frame: position (m) and quaternion (x, y, z, w)."""
-
-    position: Vec3
-    orientation: Quat = (0.0, 0.0, 0.0, 1.0)
-
-
-@dataclass(frozen=True, slots=True)
-class ObservationPose:
-    """The robot's base and camera poses at one observed frame, stamped in ns."""
-
-    t: int
-    camera: Pose
-    base: Pose | None = None
 
 
 @dataclass(frozen=True, slots=True)
@@ -161,7 +143,8 @@ class RoomNode:
 class EventNode:
     """An event node n^E_T = (p_T, s_T) (§IV-A).
 
-    ``start``/``end`` bound T (ns, start <= end); ``poses`` are the observation poses during T;
+    ``start``/``end`` bound T (ns, start <= end); ``poses`` are the observation poses during T
+    (given as a tuple, or packed bytes);
     ``position`` is their mean camera position (§V-A); ``summary`` is s_T; ``room`` is the id of
     the room it happened in (mirrored by a location event edge), or None. ``attributes`` holds
     free extra attributes; most events have none, so the dict is made on first use (an empty
@@ -175,12 +158,29 @@ class EventNode:
     end: int
     summary: str
     room: int | None = None
-    poses: tuple[ObservationPose, ...] = ()
+    _poses: tuple[ObservationPose, ...] | bytes = ()
     position: Vec3 | None = None
     _attributes: dict[str, Any] | None = None
     _edges: tuple[EventEdge, ...] = field(default=(), repr=False)
 
     kind = "event"
+
+    @property
+    def poses(self) -> tuple[ObservationPose, ...]:
+        """Return the observation poses p_T, in time order.
+
+        An event loaded from a store holds them packed (``eggraph.graph.poses``) and unpacks
+        them at each read: a reader rarely wants them, and unpacked they were most of an
+        event's memory.
+        """
+        poses = self._poses
+        return unpack_poses(poses) if isinstance(poses, bytes) else poses
+
+    @property
+    def packed_poses(self) -> bytes:
+        """Return the poses packed (as a store keeps them), without unpacking packed ones."""
+        poses = self._poses
+        return poses if isinstance(poses, bytes) else pack_poses(poses)
 
     @property
     def attributes(self) -> dict[str, Any]:

@@ -29,6 +29,10 @@ class Engine(Protocol):
         """Return every row of ``sql``."""
         ...
 
+    def rows(self, sql: str, params: Sequence[Any] = ()) -> Iterator[Row]:
+        """Yield the rows of ``sql`` one by one (a load reads 10^6 without holding them all)."""
+        ...
+
     def execute(self, sql: str, params: Sequence[Any] = ()) -> None:
         """Run one statement."""
         ...
@@ -92,6 +96,10 @@ class SQLiteEngine:
     def query(self, sql: str, params: Sequence[Any] = ()) -> list[Row]:
         with self._errors():
             return self._db.execute(sql, params).fetchall()
+
+    def rows(self, sql: str, params: Sequence[Any] = ()) -> Iterator[Row]:
+        with self._errors():
+            yield from self._db.execute(sql, params)
 
     def execute(self, sql: str, params: Sequence[Any] = ()) -> None:
         with self._errors():
@@ -162,6 +170,11 @@ class PostgresEngine:
         with self._errors(), self._db.cursor() as cur:
             cur.execute(_pg(sql), params)
             return cur.fetchall()
+
+    def rows(self, sql: str, params: Sequence[Any] = ()) -> Iterator[Row]:
+        with self._errors(), self._db.cursor() as cur:
+            cur.execute(_pg(sql), params)
+            yield from cur
 
     def execute(self, sql: str, params: Sequence[Any] = ()) -> None:
         with self._errors():
