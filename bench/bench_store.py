@@ -4,8 +4,10 @@
   ``egg sim --seed 12 --days 365 --no-render --activities-per-day 280 --observe-fraction 1``);
 - ingest: events/s appended with ``observe_many`` (batches of 500) into SQLite, and into
   PostgreSQL when ``--pg URL`` is given;
-- open: a store of ``--open-events`` synthetic events (bench_graph's graph) opened and asked a
-  first question, and the resident bytes per event of the opened memory;
+- open: a store of ``--open-events`` synthetic events (bench_graph's graph) opened in a fresh
+  process and asked a first question, the resident bytes per event of the opened memory, and
+  the cost per event of appending ``--append-events`` records to it — and the same for a
+  10^4-event store, whose per-event append cost the big store's should stay within 1.5× of;
 - kills: ``--kills N`` SIGKILLs of an ingest at random moments; each time the store must pass its
   integrity check, hold every append that returned, and a re-run must add each missing event once.
 
@@ -15,6 +17,7 @@ Run:  .venv/bin/python bench/bench_store.py --year DIR [--pg URL] [--open-events
 from __future__ import annotations
 
 import argparse
+import json
 import os
 import random
 import signal
@@ -29,9 +32,11 @@ from rich.table import Table
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from bench_graph import build, rss_bytes
+from bench_graph import build
 from eggraph import Memory
 from eggraph.store import Store
+
+BENCH = str(Path(__file__).resolve().parent)
 
 WORKER = """
 import json, sys
@@ -75,24 +80,57 @@ def ingest_rate(location: str, lines: list[str]) -> float:
         return len(lines) / (time.perf_counter() - began)
 
 
-def open_and_ask(n: int, folder: Path) -> dict[str, str]:
-    """Put an ``n``-event graph in a store, then time opening it and a first answer."""
+OPENER = """
+import json, sys, time
+sys.path.insert(0, sys.argv[3])
+from bench_graph import rss_bytes
+from eggraph import Memory
+import eggraph.reason.offline  # its import (WordNet, lemmas) is not the store's
+before = rss_bytes()
+began = time.perf_counter()
+memory = Memory.open(sys.argv[1], create=False)
+opened = time.perf_counter() - began
+answer = memory.ask("Which mug was used most often for coffee?")
+first = time.perf_counter() - began
+per_event = (rss_bytes() - before) / len(memory.graph.events)
+lines = open(sys.argv[2]).read().splitlines() if sys.argv[2] else []
+began = time.perf_counter()
+for i in range(0, len(lines), 100):
+    memory.observe_many(lines[i : i + 100])
+append = (time.perf_counter() - began) / max(1, len(lines))
+print(json.dumps([opened, first, str(answer.value), per_event, append]))
+"""
+
+
+def open_and_ask(n: int, folder: Path, lines: list[str]) -> dict[str, str]:
+    """Put an ``n``-event graph in a store; in a fresh process time opening it, a first answer
+    and appending ``lines`` (batches of 100), and take the resident bytes per event.
+
+    A fresh process, because the one that built the graph has its freed memory at hand: opening
+    the store there reused it and showed too few resident bytes.
+    """
     db = folder / f"open{n}.db"
     with Store.open(db) as store:
         store.put(build(n))
-    before = rss_bytes()
-    began = time.perf_counter()
-    memory = Memory.open(db, create=False)
-    opened = time.perf_counter() - began
-    answer = memory.ask("Which mug was used most often for coffee?")
-    first = time.perf_counter() - began
-    per_event = (rss_bytes() - before) / n
-    memory.close()
-    return {
+    records = folder / "append.jsonl"
+    records.write_text("\n".join(lines) + "\n" if lines else "")
+    out = subprocess.run(
+        [sys.executable, "-c", OPENER, str(db), str(records) if lines else "", BENCH],
+        check=True,
+        capture_output=True,
+        text=True,
+    ).stdout
+    opened, first, answer, per_event, append = json.loads(out.splitlines()[-1])
+    rows = {
         f"open a {n:,}-event SQLite store": f"{opened:.2f} s",
-        "… and answer a first question": f"{first:.2f} s ({answer.value})"[:60],
+        "… and answer a first question": f"{first:.2f} s ({answer})"[:60],
         "resident bytes per event (opened + asked)": f"{per_event:,.0f}",
     }
+    if lines:
+        rows[f"append into it, per event ({len(lines):,} in batches of 100)"] = (
+            f"{append * 1e3:.2f} ms"
+        )
+    return rows
 
 
 def kills(trials: int, lines: list[str], folder: Path) -> dict[str, str]:
@@ -149,6 +187,9 @@ def main() -> None:
     parser.add_argument("--rate-events", type=int, default=5000)
     parser.add_argument("--open-events", type=int, default=100_000)
     parser.add_argument("--kills", type=int, default=0)
+    parser.add_argument(
+        "--append-events", type=int, default=1000, help="records appended to each opened store"
+    )
     args = parser.parse_args()
     rows = _Rows()
     with tempfile.TemporaryDirectory(prefix="egg-bench-store-") as tmp:
@@ -162,7 +203,10 @@ def main() -> None:
             )
             if args.pg:
                 rows["ingest into PostgreSQL"] = f"{ingest_rate(args.pg, lines):,.0f} events/s"
-        rows.update(open_and_ask(args.open_events, folder))
+        appended = lines[: args.append_events] if args.year is not None else []
+        if appended:
+            rows.update(open_and_ask(10_000, folder, appended))
+        rows.update(open_and_ask(args.open_events, folder, appended))
         if args.year is not None and args.kills:
             rows.update(kills(args.kills, lines[:300], folder))
     table = Table(title="egg store", show_header=False)
