@@ -123,11 +123,11 @@ def open_and_ask(n: int, folder: Path, lines: list[str]) -> dict[str, str]:
     opened, first, answer, per_event, append = json.loads(out.splitlines()[-1])
     rows = {
         f"open a {n:,}-event SQLite store": f"{opened:.2f} s",
-        "… and answer a first question": f"{first:.2f} s ({answer})"[:60],
-        "resident bytes per event (opened + asked)": f"{per_event:,.0f}",
+        f"… and answer a first question ({n:,})": f"{first:.2f} s ({answer})"[:60],
+        f"resident bytes per event, opened + asked ({n:,})": f"{per_event:,.0f}",
     }
     if lines:
-        rows[f"append into it, per event ({len(lines):,} in batches of 100)"] = (
+        rows[f"append {len(lines):,} in batches of 100 ({n:,}), per event"] = (
             f"{append * 1e3:.2f} ms"
         )
     return rows

@@ -50,3 +50,16 @@ def test_catching_up_with_another_writer_grows_the_indexes_in_place(tmp_path: Pa
         grown = index_of(two.graph)
     with Memory.open(location, create=False) as fresh:
         assert index_of(fresh.graph) == grown
+
+
+def test_the_ingestor_reads_the_graph_again_only_after_another_writer(tmp_path: Path) -> None:
+    location = tmp_path / "m.db"
+    with Memory.open(location, robot="r1") as one, Memory.open(location, robot="r2") as two:
+        one.observe_many(make_records(10, seed=9))
+        assembler = one._ingestor._assembler
+        one.observe(make_records(1, seed=10, batch="batch_2")[0])
+        assert one._ingestor._assembler is assembler  # its own appends: nothing to read again
+        two.observe(make_records(1, seed=11, batch="batch_3")[0])
+        one.observe(make_records(1, seed=12, batch="batch_4")[0])
+        assert one._ingestor._assembler is not assembler  # caught up with r2's event
+        assert len(one.graph.events) == 13

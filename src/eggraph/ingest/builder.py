@@ -495,7 +495,11 @@ class _Assembler:
         self.room_edges[obj.id] = self.graph.add_spatial_edge(room.id, obj.id, t)
 
     def finish(self) -> None:
-        """Place rooms at their mean observation position; caption new objects; store re-id state."""
+        """Place rooms at their mean observation position; caption new objects; store re-id state.
+
+        The batch's own state is then cleared, so that an online ingest can go on with the same
+        assembler (``Ingestor``) and keep what it knows of every object without reading it again.
+        """
         for room_id, positions in self.room_poses.items():
             room = self.graph.rooms[room_id]
             seen = int(room.attributes.get("observed_poses", 0))
@@ -529,6 +533,9 @@ class _Assembler:
                 attributes[PLACEMENT] = placement.to_json()
             else:
                 attributes.pop(PLACEMENT, None)
+        self.room_poses.clear()
+        self.new_objects.clear()
+        self.touched.clear()
 
 
 def _track_of(obj: ObjectNode) -> Track:

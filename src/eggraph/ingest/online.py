@@ -47,12 +47,14 @@ class Ingestor:
         self.identifier = get_reid(reid) if isinstance(reid, str) else reid
         self.captioners = get_captioners(captioner) if isinstance(captioner, str) else captioner
         self.captions = dict(captions or {})
+        self._assembler: _Assembler | None = None
+        self._sizes = self._graph_sizes()
 
     def add(
         self, observations: Sequence[EventObservation], robot: str, report: BuildReport
     ) -> list[tuple[EventObservation, EventNode]]:
         """Add ``observations`` in time order; return each with its event node, in that order."""
-        assembler = _Assembler(self.graph, self.identifier, self.captioners, self.captions, report)
+        assembler = self._assembler_for(report)
         added: list[tuple[EventObservation, EventNode]] = []
         for observation in sorted(observations, key=lambda o: (o.start, o.key)):
             assembler.add(observation)
@@ -60,7 +62,39 @@ class Ingestor:
             event.attributes[ROBOT] = robot
             added.append((observation, event))
         assembler.finish()
+        self._sizes = self._graph_sizes()
         return added
+
+    def forget(self) -> None:
+        """Read the graph afresh at the next batch (after a failed batch was rolled back)."""
+        self._assembler = None
+
+    def _assembler_for(self, report: BuildReport) -> _Assembler:
+        """Return the assembler of the last batch, or a new one if the graph changed meanwhile.
+
+        An assembler reads every object once when made (re-identification tracks, open room
+        and support edges, furniture): made per batch, that was O(objects) for each batch, ten
+        times a 10^4-event store's append cost in a 10^6-event store with 10^5 objects. Records
+        added by anyone else (a fleet writer's catch-up, a hand edit) change the graph's sizes,
+        and then a new assembler reads them.
+        """
+        if self._assembler is None or self._sizes != self._graph_sizes():
+            self._assembler = _Assembler(
+                self.graph, self.identifier, self.captioners, self.captions, report
+            )
+        self._assembler.report = report
+        self._assembler.captions = self.captions
+        return self._assembler
+
+    def _graph_sizes(self) -> tuple[int, ...]:
+        graph = self.graph
+        return (
+            len(graph.rooms),
+            len(graph.objects),
+            len(graph.events),
+            len(graph.spatial_edges),
+            len(graph.event_edges),
+        )
 
 
 def dataset_observations(

@@ -91,12 +91,18 @@ class StoredMemory(Memory):
         robot = robot or self.robot
         dataset = dataset or self.dataset
         report = report or BuildReport(self.graph, Path(dataset), self._ingestor.reid_name)
-        with self.store.transaction():
-            known = self.store.known_sources_among(robot, dataset, [o.key for o in observations])
-            fresh = _unique([o for o in observations if o.key not in known])
-            report.events_already += len(observations) - len(fresh)
-            added = self._ingestor.add(fresh, robot, report)
-            self.store.write([(Source(robot, dataset, o.key, o.digest), e.id) for o, e in added])
+        try:
+            with self.store.transaction():
+                keys = [o.key for o in observations]
+                known = self.store.known_sources_among(robot, dataset, keys)
+                fresh = _unique([o for o in observations if o.key not in known])
+                report.events_already += len(observations) - len(fresh)
+                added = self._ingestor.add(fresh, robot, report)
+                sources = [(Source(robot, dataset, o.key, o.digest), e.id) for o, e in added]
+                self.store.write(sources)
+        except BaseException:
+            self._ingestor.forget()  # the graph was reloaded from the store
+            raise
         return [e.id for _, e in added]
 
     @fewer_collections()
