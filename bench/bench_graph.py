@@ -44,8 +44,8 @@ def rss_bytes() -> int:
         return int(handle.read().split()[1]) * 4096
 
 
-def build(n_events: int, seed: int = 0) -> EventGroundingGraph:
-    """Return a random graph with ``n_events`` events, one a minute."""
+def build(n_events: int, seed: int = 0, base: int = BASE) -> EventGroundingGraph:
+    """Return a random graph with ``n_events`` events, one a minute from ``base`` (ns)."""
     rng = random.Random(seed)
     graph = EventGroundingGraph("Europe/Helsinki")
     rooms = [graph.add_room(f"room_{i}", (i * 4.0, 0.0, 0.0)).id for i in range(10)]
@@ -53,7 +53,7 @@ def build(n_events: int, seed: int = 0) -> EventGroundingGraph:
         graph.add_object(f"object_{i}", "mug", "a mug").id for i in range(max(2, n_events // 10))
     ]
     for k in range(n_events):
-        start = BASE + k * MINUTE
+        start = base + k * MINUTE
         a, b = rng.sample(objects, 2)
         room = rooms[rng.randrange(10)]
         graph.add_event(

@@ -32,7 +32,7 @@ from rich.table import Table
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from bench_graph import build
+from bench_graph import BASE, MINUTE, build
 from eggraph import Memory
 from eggraph.store import Store
 
@@ -110,8 +110,11 @@ def open_and_ask(n: int, folder: Path, lines: list[str]) -> dict[str, str]:
     the store there reused it and showed too few resident bytes.
     """
     db = folder / f"open{n}.db"
+    # The store's events end before the appended records begin: appending in time order is
+    # the case whose cost must stay flat (one into the middle moves the index's tail).
+    first = json.loads(lines[0])["start"] if lines else BASE + n * MINUTE
     with Store.open(db) as store:
-        store.put(build(n))
+        store.put(build(n, base=first - (n + 1) * MINUTE))
     records = folder / "append.jsonl"
     records.write_text("\n".join(lines) + "\n" if lines else "")
     out = subprocess.run(

@@ -494,11 +494,12 @@ class _Assembler:
             self.graph.close_spatial_edge(current.id, t)
         self.room_edges[obj.id] = self.graph.add_spatial_edge(room.id, obj.id, t)
 
-    def finish(self) -> None:
+    def finish(self) -> set[int]:
         """Place rooms at their mean observation position; caption new objects; store re-id state.
 
-        The batch's own state is then cleared, so that an online ingest can go on with the same
-        assembler (``Ingestor``) and keep what it knows of every object without reading it again.
+        Returns the ids of the objects the batch changed. The batch's own state is then cleared,
+        so that an online ingest can go on with the same assembler (``Ingestor``) and keep what
+        it knows of every object without reading it again.
         """
         for room_id, positions in self.room_poses.items():
             room = self.graph.rooms[room_id]
@@ -533,9 +534,11 @@ class _Assembler:
                 attributes[PLACEMENT] = placement.to_json()
             else:
                 attributes.pop(PLACEMENT, None)
+        changed = set(self.touched)
         self.room_poses.clear()
         self.new_objects.clear()
         self.touched.clear()
+        return changed
 
 
 def _track_of(obj: ObjectNode) -> Track:

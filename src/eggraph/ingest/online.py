@@ -48,12 +48,16 @@ class Ingestor:
         self.captioners = get_captioners(captioner) if isinstance(captioner, str) else captioner
         self.captions = dict(captions or {})
         self._assembler: _Assembler | None = None
+        self.changed_objects: set[int] = set()
         self._sizes = self._graph_sizes()
 
     def add(
         self, observations: Sequence[EventObservation], robot: str, report: BuildReport
     ) -> list[tuple[EventObservation, EventNode]]:
-        """Add ``observations`` in time order; return each with its event node, in that order."""
+        """Add ``observations`` in time order; return each with its event node, in that order.
+
+        ``changed_objects`` then holds the ids of the objects whose records the batch changed.
+        """
         assembler = self._assembler_for(report)
         added: list[tuple[EventObservation, EventNode]] = []
         for observation in sorted(observations, key=lambda o: (o.start, o.key)):
@@ -61,7 +65,7 @@ class Ingestor:
             event = next(reversed(self.graph.events.values()))
             event.attributes[ROBOT] = robot
             added.append((observation, event))
-        assembler.finish()
+        self.changed_objects = assembler.finish()
         self._sizes = self._graph_sizes()
         return added
 

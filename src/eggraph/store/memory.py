@@ -99,7 +99,7 @@ class StoredMemory(Memory):
                 report.events_already += len(observations) - len(fresh)
                 added = self._ingestor.add(fresh, robot, report)
                 sources = [(Source(robot, dataset, o.key, o.digest), e.id) for o, e in added]
-                self.store.write(sources)
+                self.store.write(sources, changed_objects=self._ingestor.changed_objects)
         except BaseException:
             self._ingestor.forget()  # the graph was reloaded from the store
             raise

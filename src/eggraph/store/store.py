@@ -11,7 +11,8 @@ without a journal and without scanning the graph:
 - spatial edges that were open at the last write are checked for an end: O(open) ≈ O(objects);
 - an object's histories change only in a suffix (appends, an out-of-order insert, the builder's
   fusion of views of an unmoved object), found by comparing, from the end, the samples with the
-  ones last written (the same sample objects, compared by identity): O(changed);
+  ones last written (the same sample objects, compared by identity): O(changed), among the
+  objects the ingestor names, or among all objects when nobody names them (a change by hand);
 - rooms and objects whose attributes may have changed are the new ones, those that new
   events involve and those whose histories changed (an object's attributes changed by hand,
   with nothing else, are not noticed).
@@ -25,6 +26,7 @@ from __future__ import annotations
 
 import json
 from collections.abc import Iterable, Iterator, Sequence
+from collections.abc import Set as AbstractSet
 from contextlib import contextmanager
 from dataclasses import dataclass
 from itertools import islice
@@ -380,11 +382,19 @@ class Store:
         graph.__dict__.update(fresh.__dict__)
         self._graph = graph
 
-    def write(self, sources: Sequence[tuple[Source, int]] = ()) -> int:
+    def write(
+        self,
+        sources: Sequence[tuple[Source, int]] = (),
+        *,
+        changed_objects: AbstractSet[int] | None = None,
+    ) -> int:
         """Persist what changed in the tracked graph since it was loaded or last written.
 
-        ``sources`` pairs each new event's source with its id. Call inside ``transaction()``.
-        Returns the number of events written.
+        ``sources`` pairs each new event's source with its id. ``changed_objects`` are the ids
+        of the objects whose records may have changed besides the new events' objects (what
+        an ingestor changed); None finds them by comparing every object's histories with what
+        was written — O(objects), which at 10^5 objects was most of an append's cost, so an
+        ingest names them. Call inside ``transaction()``. Returns the number of events written.
         """
         graph = self._tracked()
         rev = self.revision + 1
@@ -411,12 +421,15 @@ class Store:
         touched = {o.id for o in objects}
         for event in events:
             touched.update(e.node for e in event._edges if e.kind == "role")
-        touched.update(
-            o.id
-            for o in graph.objects.values()
-            if _moved(o.positions, self._positions.get(o.id))
-            or _moved(o.states, self._states.get(o.id))
-        )
+        if changed_objects is not None:
+            touched.update(changed_objects)
+        else:
+            touched.update(
+                o.id
+                for o in graph.objects.values()
+                if _moved(o.positions, self._positions.get(o.id))
+                or _moved(o.states, self._states.get(o.id))
+            )
         db.executemany(
             "INSERT INTO objects (id, name, object_class, caption, attributes, rev) "
             "VALUES (?, ?, ?, ?, ?, ?) ON CONFLICT (id) DO UPDATE SET "
