@@ -26,11 +26,10 @@ from bisect import bisect_right, insort
 from dataclasses import dataclass, field
 from typing import Any
 
+from eggraph.graph.poses import ObservationPose, Vec3, pack_poses, unpack_poses
+
 ROBOT = "robot"
 """``EventNode.attributes`` key of the id of the robot that observed the event (a fleet's)."""
-
-Vec3 = tuple[float, float, float]
-Quat = tuple[float, float, float, float]
 
 
 def vec3(value: Any) -> Vec3:
@@ -39,27 +38,16 @@ def vec3(value: Any) -> Vec3:
     A graph keeps one position per event and per history sample; reusing the caller's tuple
     instead of copying it saves 64 B each (the issue's budget is 1 KB per event).
     """
-    if type(value) is tuple and len(value) == 3 and all(type(c) is float for c in value):
-        return value
+    if (
+        type(value) is tuple
+        and len(value) == 3
+        and type(value[0]) is float
+        and type(value[1]) is float
+        and type(value[2]) is float
+    ):
+        return value  # unrolled: a generator here was a tenth of a year's build
     x, y, z = value
     return (float(x), float(y), float(z))
-
-
-@dataclass(frozen=True, slots=True)
-class Pose:
-    """A rigid pose in the map frame: position (m) and quaternion (x, y, z, w)."""
-
-    position: Vec3
-    orientation: Quat = (0.0, 0.0, 0.0, 1.0)
-
-
-@dataclass(frozen=True, slots=True)
-class ObservationPose:
-    """The robot's base and camera poses at one observed frame, stamped in ns."""
-
-    t: int
-    camera: Pose
-    base: Pose | None = None
 
 
 @dataclass(frozen=True, slots=True)
@@ -114,8 +102,16 @@ class ObjectNode:
             insort(self.states, sample, key=lambda s: s.t)
 
     def position_at(self, t: int) -> PositionSample | None:
-        """Return the latest position sample at or before ``t`` (ns), or None."""
-        i = bisect_right(self.positions, t, key=lambda s: s.t)
+        """Return the latest position sample at or before ``t`` (ns), or None.
+
+        O(1) when ``t`` is at or after one of the last few samples — the builder asks at
+        every sighting, of the frames it has just added — else a bisection.
+        """
+        positions = self.positions
+        for k in range(1, min(4, len(positions)) + 1):
+            if positions[-k].t <= t:
+                return positions[-k]
+        i = bisect_right(positions, t, key=lambda s: s.t)
         return self.positions[i - 1] if i else None
 
     def positions_within(self, start: int, end: int) -> list[PositionSample]:
@@ -147,7 +143,8 @@ class RoomNode:
 class EventNode:
     """An event node n^E_T = (p_T, s_T) (§IV-A).
 
-    ``start``/``end`` bound T (ns, start <= end); ``poses`` are the observation poses during T;
+    ``start``/``end`` bound T (ns, start <= end); ``poses`` are the observation poses during T
+    (given as a tuple, or packed bytes);
     ``position`` is their mean camera position (§V-A); ``summary`` is s_T; ``room`` is the id of
     the room it happened in (mirrored by a location event edge), or None. ``attributes`` holds
     free extra attributes; most events have none, so the dict is made on first use (an empty
@@ -161,12 +158,29 @@ class EventNode:
     end: int
     summary: str
     room: int | None = None
-    poses: tuple[ObservationPose, ...] = ()
+    _poses: tuple[ObservationPose, ...] | bytes = ()
     position: Vec3 | None = None
     _attributes: dict[str, Any] | None = None
     _edges: tuple[EventEdge, ...] = field(default=(), repr=False)
 
     kind = "event"
+
+    @property
+    def poses(self) -> tuple[ObservationPose, ...]:
+        """Return the observation poses p_T, in time order.
+
+        An event loaded from a store holds them packed (``eggraph.graph.poses``) and unpacks
+        them at each read: a reader rarely wants them, and unpacked they were most of an
+        event's memory.
+        """
+        poses = self._poses
+        return unpack_poses(poses) if isinstance(poses, bytes) else poses
+
+    @property
+    def packed_poses(self) -> bytes:
+        """Return the poses packed (as a store keeps them), without unpacking packed ones."""
+        poses = self._poses
+        return poses if isinstance(poses, bytes) else pack_poses(poses)
 
     @property
     def attributes(self) -> dict[str, Any]:

@@ -29,6 +29,10 @@ class Engine(Protocol):
         """Return every row of ``sql``."""
         ...
 
+    def rows(self, sql: str, params: Sequence[Any] = ()) -> Iterator[Row]:
+        """Yield the rows of ``sql`` one by one (a load reads 10^6 without holding them all)."""
+        ...
+
     def execute(self, sql: str, params: Sequence[Any] = ()) -> None:
         """Run one statement."""
         ...
@@ -108,6 +112,10 @@ class SQLiteEngine:
         with self._errors():
             return self._db.execute(sql, params).fetchall()
 
+    def rows(self, sql: str, params: Sequence[Any] = ()) -> Iterator[Row]:
+        with self._errors():
+            yield from self._db.execute(sql, params)
+
     def execute(self, sql: str, params: Sequence[Any] = ()) -> None:
         with self._errors():
             self._db.execute(sql, params)
@@ -177,6 +185,11 @@ class PostgresEngine:
         with self._errors(), self._db.cursor() as cur:
             cur.execute(_pg(sql), params)
             return cur.fetchall()
+
+    def rows(self, sql: str, params: Sequence[Any] = ()) -> Iterator[Row]:
+        with self._errors(), self._db.cursor() as cur:
+            cur.execute(_pg(sql), params)
+            yield from cur
 
     def execute(self, sql: str, params: Sequence[Any] = ()) -> None:
         with self._errors():

@@ -20,6 +20,7 @@ from eggraph.ingest.records import parse_record
 from eggraph.ingest.report import BuildReport
 from eggraph.progress import counting_bar
 from eggraph.reason.memory import Memory
+from eggraph.store.collection import fewer_collections
 from eggraph.store.store import Source, Store
 
 Record = str | Mapping[str, Any] | EventObservation
@@ -90,14 +91,21 @@ class StoredMemory(Memory):
         robot = robot or self.robot
         dataset = dataset or self.dataset
         report = report or BuildReport(self.graph, Path(dataset), self._ingestor.reid_name)
-        with self.store.transaction():
-            known = self.store.known_sources_among(robot, dataset, [o.key for o in observations])
-            fresh = _unique([o for o in observations if o.key not in known])
-            report.events_already += len(observations) - len(fresh)
-            added = self._ingestor.add(fresh, robot, report)
-            self.store.write([(Source(robot, dataset, o.key, o.digest), e.id) for o, e in added])
+        try:
+            with self.store.transaction():
+                keys = [o.key for o in observations]
+                known = self.store.known_sources_among(robot, dataset, keys)
+                fresh = _unique([o for o in observations if o.key not in known])
+                report.events_already += len(observations) - len(fresh)
+                added = self._ingestor.add(fresh, robot, report)
+                sources = [(Source(robot, dataset, o.key, o.digest), e.id) for o, e in added]
+                self.store.write(sources, changed_objects=self._ingestor.changed_objects)
+        except BaseException:
+            self._ingestor.forget()  # the graph was reloaded from the store
+            raise
         return [e.id for _, e in added]
 
+    @fewer_collections()
     def ingest_dataset(
         self,
         dataset: str | Path,
