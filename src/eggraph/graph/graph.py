@@ -141,6 +141,9 @@ class EventGroundingGraph:
         self._open_slots: dict[int, tuple[int, int]] = {}
         self._next_node_id = 0
         self._next_edge_id = 0
+        self.event_hooks: list[Callable[[EventNode], None]] = []
+        """Called with each event as it is added (``add_event``, ``add_records``), before its
+        edges: derived levels (``eggraph.graph.levels``) queue it here and fold it on read."""
 
     # -- ids -------------------------------------------------------------------------------
 
@@ -245,6 +248,8 @@ class EventGroundingGraph:
         )
         self.events[event.id] = event
         self._index_event(event)
+        for hook in self.event_hooks:
+            hook(event)
         if room is not None and link_room:
             self.add_event_edge(event.id, room, "", kind="location")
         for obj, role in (roles or {}).items():
@@ -367,6 +372,9 @@ class EventGroundingGraph:
             self._link(edge)
             by_node.setdefault(edge.node, []).append(edge)
         self.event_edges._added(event_edges)
+        for hook in self.event_hooks:
+            for event in events:
+                hook(event)
 
     def _index_event(self, event: EventNode) -> None:
         if not self._starts or self._starts[-1] <= event.start:
