@@ -8,7 +8,8 @@ pruning (``eggraph.prune.levels``) and both reasoners can start from them and dr
 
 - **event links**: the previous and next event of the same object (``Levels.next_event``,
   ``previous_event``) — the object's own timeline, "what happened to the mug after I made
-  coffee";
+  coffee". The graph already indexes each object's event edges; a link is a neighbour in that
+  list sorted by start, sorted on first use per object, so links cost no memory per event;
 - **episodes** (``Episode``): runs of events, in start order, in which each event starts within
   ``gap_s`` of the end of the run so far and shares an object or the room with it ("made coffee
   → drank it at the desk → washed the mug"). One episode is open at a time, so episodes are
@@ -27,8 +28,10 @@ laptop and washed the ceramic mug under the steel faucet").
 
 Kept current: ``levels_of(graph)`` derives the levels once and registers a hook on the graph's
 event-add path (``EventGroundingGraph.event_hooks``) that queues each new event; the next read
-folds the queue — O(k) per event for its k edges, plus an O(log n) bisect when an event arrives
-out of start order, which re-folds the episodes from the one it lands in (their suffix). An
+folds the queue — O(k) per event for its k edges (episode and part-of-day aggregates; a day's
+aggregate is its parts' merged on read). An event that arrives out of start order costs an
+O(log n) bisect and re-folds the episodes from the one it lands in (a suffix; aggregates only
+add, so they need no re-fold). An
 event is folded at the first read after it was added, so its edges are in place by then (the
 builder, the store and the readers add an event's edges right after it). Deriving from scratch
 and folding one event at a time give the same levels (tested).
@@ -37,7 +40,7 @@ and folding one event at a time give the same levels (tested).
 from __future__ import annotations
 
 import re
-from bisect import bisect_right
+from bisect import bisect_left, bisect_right
 from collections.abc import Iterable, Iterator
 from dataclasses import dataclass, field
 from datetime import date, datetime, timedelta
@@ -85,12 +88,17 @@ class Tally:
     first_event: int = -1
 
     def add(self, event: EventNode) -> None:
-        """Count ``event``."""
-        if self.count == 0 or (event.start, event.id) < (self.first, self.first_event):
-            self.first, self.first_event = event.start, event.id
-        self.last = event.start if self.count == 0 else max(self.last, event.start)
+        """Count ``event`` (a million calls a year of events: kept to plain comparisons)."""
+        start = event.start
+        if self.count == 0:
+            self.first = self.last = start
+            self.first_event = event.id
+        else:
+            if start < self.first or (start == self.first and event.id < self.first_event):
+                self.first, self.first_event = start, event.id
+            self.last = max(self.last, start)
         self.count += 1
-        self.time_ns += event.end - event.start
+        self.time_ns += event.end - start
 
     def merge(self, other: Tally) -> None:
         """Add ``other``'s events to this tally."""
@@ -115,11 +123,11 @@ class Aggregate:
     def add(self, event: EventNode, activity: str, objects: Iterable[int]) -> None:
         """Count ``event`` of ``activity`` with its role ``objects``."""
         self.total.add(event)
-        self.activities.setdefault(activity, Tally()).add(event)
+        _tally(self.activities, activity).add(event)
         for obj in objects:
-            self.objects.setdefault(obj, Tally()).add(event)
+            _tally(self.objects, obj).add(event)
         if event.room is not None:
-            self.rooms.setdefault(event.room, Tally()).add(event)
+            _tally(self.rooms, event.room).add(event)
 
     def merge(self, other: Aggregate) -> None:
         """Add ``other``'s events (a disjoint set) to this aggregate."""
@@ -132,9 +140,16 @@ class Aggregate:
 _K = TypeVar("_K")
 
 
+def _tally(tallies: dict[_K, Tally], key: _K) -> Tally:
+    found = tallies.get(key)
+    if found is None:
+        found = tallies[key] = Tally()
+    return found
+
+
 def _merge_tallies(mine: dict[_K, Tally], theirs: dict[_K, Tally]) -> None:
     for key, tally in theirs.items():
-        mine.setdefault(key, Tally()).merge(tally)
+        _tally(mine, key).merge(tally)
 
 
 @dataclass(slots=True)
@@ -192,8 +207,11 @@ class Levels:
         self._zone = zone(graph.timezone)
         self.episodes: list[Episode] = []
         self._episode_of: dict[int, int] = {}
-        self._periods: dict[tuple[date, str], Period] = {}
-        self._timelines: dict[int, list[tuple[int, int]]] = {}
+        self._parts: dict[tuple[date, str], Period] = {}
+        self._days: dict[date, Period] = {}
+        self._last_part: Period | None = None  # the part the last counted event fell in
+        self._keys: dict[tuple[int, ...], str] = {}  # role objects -> activity, computed once
+        self._timelines: dict[int, tuple[list[int], list[int]]] = {}  # object -> (ids, starts)
         self._frontier: tuple[int, int] | None = None  # (start, id) of the last folded event
         self._pending: list[int] = list(graph.events_in_order())
         graph.event_hooks.append(self._added)
@@ -266,36 +284,50 @@ class Levels:
         self._frontier = (event.start, event.id)
 
     def _count(self, event: EventNode) -> None:
-        """Add ``event`` to its day's and part's aggregates and to its objects' timelines."""
-        graph = self.graph
-        objects = [e.node for e in event._edges if e.kind == "role"]
-        activity = activity_key(graph, event)
-        local = to_datetime(event.start, graph.timezone)
-        for part in (DAY, _part_of(local.hour)):
-            self.period(local.date(), part, fold=False).totals.add(event, activity, objects)
-        for obj in objects:
-            timeline = self._timelines.setdefault(obj, [])
-            entry = (event.start, event.id)
-            if not timeline or timeline[-1] <= entry:
-                timeline.append(entry)
-            else:
-                timeline.insert(bisect_right(timeline, entry), entry)
+        """Add ``event`` to its part of day's aggregate and to its objects' timelines."""
+        objects = tuple(e.node for e in event._edges if e.kind == "role")
+        activity = self._keys.get(objects)
+        if activity is None or not objects:
+            activity = activity_key(self.graph, event)
+            self._keys[objects] = activity
+        part = self._last_part
+        if part is None or not part.start <= event.start < part.end:
+            local = to_datetime(event.start, self.graph.timezone)
+            part = self._part(local.date(), _part_of(local.hour))
+            self._last_part = part
+        part.totals.add(event, activity, objects)
+        self._days.pop(part.day, None)
+
+    def _part(self, day: date, part: str) -> Period:
+        found = self._parts.get((day, part))
+        if found is None:
+            bounds = {name: (lo, hi) for name, lo, hi in PARTS}.get(part)
+            if bounds is None:
+                raise GraphError(f"unknown part of day {part!r}", field="part")
+            found = Period(
+                day, part, self._local_ns(day, bounds[0]), self._local_ns(day, bounds[1])
+            )
+            self._parts[(day, part)] = found
+        return found
 
     # -- reading ------------------------------------------------------------------------------
 
-    def period(self, day: date, part: str = DAY, *, fold: bool = True) -> Period:
-        """Return the period of local ``day`` (and ``part``), empty if nothing happened in it."""
-        if fold:
-            self.current()
-        key = (day, part)
-        found = self._periods.get(key)
+    def period(self, day: date, part: str = DAY) -> Period:
+        """Return the period of local ``day`` (or one ``part`` of it), empty if nothing happened.
+
+        A day's aggregate is its parts' merged, made on first read after a change.
+        """
+        self.current()
+        if part != DAY:
+            return self._part(day, part)
+        found = self._days.get(day)
         if found is None:
-            bounds = {name: (lo, hi) for name, lo, hi in PARTS}.get(part, (0, 24))
-            if part != DAY and part not in {name for name, _, _ in PARTS}:
-                raise GraphError(f"unknown part of day {part!r}", field="part")
-            lo, hi = bounds
-            found = Period(day, part, self._local_ns(day, lo), self._local_ns(day, hi))
-            self._periods[key] = found
+            found = Period(day, DAY, self._local_ns(day, 0), self._local_ns(day, 24))
+            for name, _, _ in PARTS:
+                piece = self._parts.get((day, name))
+                if piece is not None:
+                    found.totals.merge(piece.totals)
+            self._days[day] = found
         return found
 
     def _local_ns(self, day: date, hour: int) -> int:
@@ -306,11 +338,8 @@ class Levels:
     def days(self) -> list[Period]:
         """Return every day with events, in date order."""
         self.current()
-        return [
-            p
-            for (_, part), p in sorted(self._periods.items())
-            if part == DAY and p.totals.total.count
-        ]
+        dates = sorted({day for (day, _), p in self._parts.items() if p.totals.total.count})
+        return [self.period(day) for day in dates]
 
     def periods_within(
         self, start: int | None, end: int | None, *, parts: bool = True
@@ -320,13 +349,11 @@ class Levels:
         Parts when ``parts``, else whole days; in time order.
         """
         self.current()
+        chosen = [p for p in self._parts.values() if p.totals.total.count] if parts else self.days()
         wanted = [
             p
-            for (_, part), p in sorted(self._periods.items())
-            if (part != DAY) == parts
-            and p.totals.total.count
-            and (start is None or p.start >= start)
-            and (end is None or p.end - 1 <= end)
+            for p in chosen
+            if (start is None or p.start >= start) and (end is None or p.end - 1 <= end)
         ]
         return sorted(wanted, key=lambda p: p.start)
 
@@ -375,9 +402,19 @@ class Levels:
         return [e for e in episodes[:hi] if start is None or e.end >= start]
 
     def timeline(self, object_id: int) -> list[int]:
-        """Return the events of ``object_id`` (role edges) in start order: its chain of links."""
-        self.current()
-        return [event_id for _, event_id in self._timelines.get(object_id, [])]
+        """Return the events of ``object_id`` (role edges) in start order: its chain of links.
+
+        Sorted from the graph's node index on first use and again only when the object has had
+        events added since (an object's edges are all role edges, so their count tells).
+        """
+        edges = self.graph.edges_of_node(object_id)
+        cached = self._timelines.get(object_id)
+        if cached is None or len(cached[0]) != len(edges):
+            events = self.graph.events
+            entries = sorted((events[e.event].start, e.event) for e in edges if e.kind == "role")
+            cached = ([i for _, i in entries], [t for t, _ in entries])
+            self._timelines[object_id] = cached
+        return cached[0]
 
     def next_event(self, object_id: int, event_id: int) -> int | None:
         """Return the event of ``object_id`` right after ``event_id`` (the link forward)."""
@@ -388,14 +425,14 @@ class Levels:
         return self._neighbour(object_id, event_id, -1)
 
     def _neighbour(self, object_id: int, event_id: int, step: int) -> int | None:
-        self.current()
-        timeline = self._timelines.get(object_id, [])
-        event = self.graph.events[event_id]
-        i = bisect_right(timeline, (event.start, event.id)) - 1
-        if i < 0 or timeline[i][1] != event_id:
+        ids = self.timeline(object_id)
+        starts = self._timelines[object_id][1]
+        start = self.graph.events[event_id].start
+        lo, hi = bisect_left(starts, start), bisect_right(starts, start)
+        if event_id not in ids[lo:hi]:
             return None
-        j = i + step
-        return timeline[j][1] if 0 <= j < len(timeline) else None
+        j = lo + ids[lo:hi].index(event_id) + step
+        return ids[j] if 0 <= j < len(ids) else None
 
     def links(self, event_id: int) -> dict[int, tuple[int | None, int | None]]:
         """Return, per role object of ``event_id``, its (previous, next) event."""
