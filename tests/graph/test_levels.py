@@ -3,12 +3,14 @@
 from __future__ import annotations
 
 import itertools
+import json
 import random
 from datetime import date
 from pathlib import Path
 
 import pytest
 
+from eggraph import load, save
 from eggraph.clock import NS_PER_S, to_datetime
 from eggraph.errors import GraphError
 from eggraph.graph import EventGroundingGraph, Levels, levels_of
@@ -189,12 +191,45 @@ def test_summaries_count_activities_in_past_tense() -> None:
     day = to_datetime(t0, graph.timezone).date()
     assert isinstance(day, date) and levels.period(day).totals.total.count == 4
     assert len(levels.episodes) == 1
-    assert levels.episode_summary(levels.episodes[0]).startswith(
-        "made coffee with the red mug, then worked at the laptop, then"
-    )
+    assert levels.episode_summary(levels.episodes[0]) == text
 
 
 def test_levels_of_a_graph_without_events_are_empty(tmp_path: Path) -> None:
     levels = levels_of(EventGroundingGraph())
     assert levels.episodes == [] and levels.days() == []
     assert compose_summary(levels.graph, levels.totals(None, None)) == "nothing was observed"
+
+
+def test_native_files_carry_the_levels_and_old_files_derive_them(
+    week: EventGroundingGraph, tmp_path: Path
+) -> None:
+    path = tmp_path / "week.json"
+    save(week, path)
+    doc = json.loads(path.read_text())
+    assert doc["version"] == 2
+    stored = doc["levels"]
+    levels = levels_of(week)
+    assert stored["episodes"]["events"] == [len(e.events) for e in levels.episodes]
+    assert sum(stored["episodes"]["events"]) == len(week.events)
+    assert stored["periods"]["summary"][-1] == levels.summary(levels.days()[-1].totals)
+    again = load(path)
+    assert _shape(levels_of(again)) == _shape(levels)
+    del doc["levels"]
+    doc["version"] = 1
+    old = tmp_path / "v1.json"
+    old.write_text(json.dumps(doc))
+    assert _shape(levels_of(load(old))) == _shape(levels)
+
+
+def test_the_reference_export_carries_the_levels_as_a_key_the_reader_ignores(
+    week: EventGroundingGraph, tmp_path: Path
+) -> None:
+    path = tmp_path / "week.ref.json"
+    save(week, path, format="reference")
+    doc = json.loads(path.read_text())
+    assert set(doc) == {"nodes", "edges", "levels"}
+    first_day = doc["levels"]["periods"]["start"][0]
+    assert isinstance(first_day, str) and len(first_day) == len("2025-07-21 05:00:00")
+    again = load(path, timezone=week.timezone)
+    assert len(again.events) == len(week.events)
+    assert "levels" not in again.attributes

@@ -1,8 +1,8 @@
 """eggraph's native graph format: versioned JSON, lossless, one column per field.
 
-Layout (version 1)::
+Layout (version 2: version 1 plus ``levels``)::
 
-    {"format": "eggraph", "version": 1, "timezone": "Europe/Helsinki", "attributes": {...},
+    {"format": "eggraph", "version": 2, "timezone": "Europe/Helsinki", "attributes": {...},
      "rooms":   {"id": [...], "name": [...], "position": [x, y, z, ...], "layer": [...],
                  "bounds": {"row": [min xyz, max xyz as 6 numbers]}, "attributes": {"row": {...}}},
      "objects": {"id": [...], "name": [...], "object_class": [...], "caption": [...],
@@ -15,7 +15,8 @@ Layout (version 1)::
                  "pose_camera": [cx, cy, cz, qx, qy, qz, qw, ...], "pose_base": {"pose": [7]}},
      "spatial_edges": {"id": [...], "parent": [...], "child": [...], "start": [...],
                        "end": [...], "relation": [...]},
-     "event_edges":   {"id": [...], "event": [...], "node": [...], "role": [...], "kind": [...]}}
+     "event_edges":   {"id": [...], "event": [...], "node": [...], "role": [...], "kind": [...]},
+     "levels": {...}}
 
 Each table is a set of equally long columns (row i of a table is entry i of each column):
 parsing a few long arrays is several times faster than parsing a JSON object per record, which is
@@ -35,6 +36,10 @@ Event edges are written in id order, so their ids arrive ascending and each is n
 A bad file fails with one line naming the file and the column or row (``events[3].end``).
 Times are int ns (UTC); positions metres. Readers of later versions keep reading version 1:
 ``READERS`` maps each known version to its reader.
+
+``levels`` (version 2) holds the episodes and day and part-of-day summaries and aggregates of
+``eggraph.formats.levels``, for readers other than eggraph; eggraph derives them from the events
+on load, the same for a version-1 file, which has none.
 """
 
 from __future__ import annotations
@@ -49,6 +54,7 @@ from typing import Any
 
 from eggraph.clock import MAX_NS, MIN_NS
 from eggraph.errors import EggError, FormatError, GraphError
+from eggraph.formats.levels import levels_to_dict
 from eggraph.graph import (
     EventEdge,
     EventGroundingGraph,
@@ -64,7 +70,7 @@ from eggraph.graph import (
 )
 
 FORMAT_NAME = "eggraph"
-VERSION = 1
+VERSION = 2
 
 
 def _flat(vectors: Iterable[Iterable[Any]]) -> list[Any]:
@@ -76,7 +82,8 @@ def _sparse(values: list[dict[str, Any]]) -> dict[str, dict[str, Any]]:
 
 
 def graph_to_native(graph: EventGroundingGraph) -> dict[str, Any]:
-    """Return the version-1 document of ``graph`` (every node, edge and history sample)."""
+    """Return the version-2 document of ``graph``: every node, edge and history sample, and
+    the levels derived from them."""
     rooms = list(graph.rooms.values())
     objects = list(graph.objects.values())
     events = list(graph.events.values())
@@ -143,6 +150,7 @@ def graph_to_native(graph: EventGroundingGraph) -> dict[str, Any]:
             "role": [e.role for e in edges],
             "kind": [e.kind for e in edges],
         },
+        "levels": levels_to_dict(graph),
     }
 
 
@@ -530,7 +538,15 @@ def _read_v1(doc: dict[str, Any]) -> EventGroundingGraph:
     return graph
 
 
-READERS: dict[int, Callable[[dict[str, Any]], EventGroundingGraph]] = {1: _read_v1}
+def _read_v2(doc: dict[str, Any]) -> EventGroundingGraph:
+    """Return the graph of a version-2 document: version 1's tables, and ``levels``, which is
+    checked for its shape only — the levels are derived from the events (``levels_of``)."""
+    if not isinstance(doc.get("levels", {}), dict):
+        raise FormatError("expected an object", field="levels")
+    return _read_v1(doc)
+
+
+READERS: dict[int, Callable[[dict[str, Any]], EventGroundingGraph]] = {1: _read_v1, 2: _read_v2}
 
 
 def is_native(doc: Any) -> bool:

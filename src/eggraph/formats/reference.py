@@ -35,6 +35,7 @@ from typing import Any
 
 from eggraph.clock import format_wall, parse_wall
 from eggraph.errors import EggError, FormatError
+from eggraph.formats.levels import levels_to_dict
 from eggraph.graph import EventGroundingGraph, ObservationPose, Pose, View
 from eggraph.graph.derive import derive_room_inclusion
 
@@ -117,8 +118,9 @@ def view_to_reference_dict(view: View, *, histories: bool = True) -> dict[str, A
 
 
 def graph_to_reference(graph: EventGroundingGraph) -> dict[str, Any]:
-    """Return the reference JSON of the whole graph."""
-    return view_to_reference_dict(graph.view())
+    """Return the reference JSON of the whole graph, with its levels under the extra key
+    ``levels`` (wall-clock times; ``eggraph.formats.levels``), which the reference ignores."""
+    return {**view_to_reference_dict(graph.view()), "levels": levels_to_dict(graph, wall=True)}
 
 
 def is_reference(doc: Any) -> bool:

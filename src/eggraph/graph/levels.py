@@ -188,11 +188,17 @@ def activity_key(graph: EventGroundingGraph, event: EventNode) -> str:
     Without role objects, the first verb of its caption (``"~answer"``), else ``"~"``.
     """
     objects = graph.objects
-    classes = sorted({objects[e.node].object_class for e in event._edges if e.kind == "role"})
+    classes = sorted({objects[o].object_class for o in role_objects(graph, event)})
     if classes:
         return "+".join(classes)
     phrase = activity_phrase(event.summary)
     return "~" + (phrase.split()[0] if phrase else "")
+
+
+def role_objects(graph: EventGroundingGraph, event: EventNode) -> tuple[int, ...]:
+    """Return the objects that play a role in ``event`` (a role edge may also reach a room)."""
+    objects = graph.objects
+    return tuple(e.node for e in event._edges if e.kind == "role" and e.node in objects)
 
 
 class Levels:
@@ -265,7 +271,7 @@ class Levels:
         """Add ``event`` (the latest in start order so far) to its episode, periods, timelines."""
         if count:
             self._count(event)
-        objects = {e.node for e in event._edges if e.kind == "role"}
+        objects = set(role_objects(self.graph, event))
         rooms = {event.room} if event.room is not None else set()
         last = self.episodes[-1] if self.episodes else None
         if (
@@ -285,7 +291,7 @@ class Levels:
 
     def _count(self, event: EventNode) -> None:
         """Add ``event`` to its part of day's aggregate and to its objects' timelines."""
-        objects = tuple(e.node for e in event._edges if e.kind == "role")
+        objects = role_objects(self.graph, event)
         activity = self._keys.get(objects)
         if activity is None or not objects:
             activity = activity_key(self.graph, event)
@@ -376,7 +382,7 @@ class Levels:
                 continue
             for event_id in _starting_within(graph, a, b):
                 event = graph.events[event_id]
-                result.add(event, activity_key(graph, event), graph.objects_of_event(event_id))
+                result.add(event, activity_key(graph, event), role_objects(graph, event))
         return result
 
     def aggregate(self, event_ids: Iterable[int]) -> Aggregate:
@@ -385,7 +391,7 @@ class Levels:
         result = Aggregate()
         for event_id in event_ids:
             event = graph.events[event_id]
-            result.add(event, activity_key(graph, event), graph.objects_of_event(event_id))
+            result.add(event, activity_key(graph, event), role_objects(graph, event))
         return result
 
     def episode_of(self, event_id: int) -> Episode | None:
@@ -438,7 +444,7 @@ class Levels:
         """Return, per role object of ``event_id``, its (previous, next) event."""
         return {
             obj: (self.previous_event(obj, event_id), self.next_event(obj, event_id))
-            for obj in self.graph.objects_of_event(event_id)
+            for obj in role_objects(self.graph, self.graph.events[event_id])
         }
 
     # -- summaries ---------------------------------------------------------------------------
@@ -447,15 +453,9 @@ class Levels:
         """Return the summary of ``aggregate`` (``compose_summary`` over this graph)."""
         return compose_summary(self.graph, aggregate, most=most)
 
-    def episode_summary(self, episode: Episode) -> str:
-        """Return what happened in ``episode``: its activities in order, joined by "then"."""
-        graph = self.graph
-        phrases: list[str] = []
-        for event_id in episode.events:
-            phrase = activity_phrase(graph.events[event_id].summary)
-            if phrase and (not phrases or phrases[-1] != phrase):
-                phrases.append(phrase)
-        return ", then ".join(phrases) or "something happened"
+    def episode_summary(self, episode: Episode, *, most: int = 4) -> str:
+        """Return what happened in ``episode``: ``compose_summary`` of its events."""
+        return compose_summary(self.graph, self.aggregate(episode.events), most=most)
 
 
 def compose_summary(graph: EventGroundingGraph, aggregate: Aggregate, *, most: int = 6) -> str:
