@@ -1,5 +1,13 @@
-"""Pruning G to G_Q: the five operators (§IV-B) and the three-stage strategy (§V-B)."""
+"""Pruning G to G_Q: the five operators (§IV-B), the three-stage strategy (§V-B), and their
+extension to the levels above the events (``prune.levels``)."""
 
+from eggraph.prune.levels import (
+    Drilled,
+    activity_prune,
+    drill_down,
+    episode_prune,
+    period_prune,
+)
 from eggraph.prune.operators import (
     LocationRule,
     TimeWindow,
@@ -23,6 +31,7 @@ from eggraph.prune.staged import (
 )
 
 __all__ = [
+    "Drilled",
     "ExplicitPlanner",
     "LocationRule",
     "Planner",
@@ -30,11 +39,15 @@ __all__ = [
     "StagedOptions",
     "StagedResult",
     "TimeWindow",
+    "activity_prune",
+    "drill_down",
+    "episode_prune",
     "event_prune",
     "history_expand",
     "location_prune",
     "merge_selection",
     "object_prune",
+    "period_prune",
     "plan_and_prune",
     "robot_prune",
     "stage1_prune",

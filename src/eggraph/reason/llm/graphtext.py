@@ -5,6 +5,11 @@ tokens (Table II). ``reference`` reproduces that JSON (``formats.reference``) fo
 ``compact`` (``formats.compact``) carries the same facts in fewer tokens and is the default.
 Both are made inert for the prompt: in the JSON, ``<`` and ``>`` are written as ``\\u003c`` and
 ``\\u003e`` (the same JSON value), so no caption can close the ``<graph>`` block it sits in.
+
+A G_Q of more events than a prompt should list (a year's "which mug did I use most often?"
+keeps every coffee of every mug) is written by ``levelled_text`` instead: its aggregates —
+exact counts and time spent per object and activity, over all its events — the latest days'
+and episodes' summaries, and the events ``eggraph.prune.drill_down`` picks, in full.
 """
 
 from __future__ import annotations
@@ -12,10 +17,13 @@ from __future__ import annotations
 import json
 from collections.abc import Callable
 
+from eggraph.clock import format_wall
 from eggraph.errors import ReasonerError
-from eggraph.formats.compact import view_to_compact
+from eggraph.formats.compact import quote, token, view_to_compact
 from eggraph.formats.reference import view_to_reference_dict
-from eggraph.graph import View
+from eggraph.graph import View, levels_of
+from eggraph.prune import drill_down
+from eggraph.reason.llm.prompts import aggregate_lines, level_lines
 
 GraphText = Callable[[View, bool], str]
 
@@ -43,3 +51,52 @@ def graph_text(view: View, format: str = "compact", *, histories: bool = True) -
             f"unknown graph format {format!r}; expected one of {names}", field="format"
         )
     return writer(view, histories)
+
+
+def levelled_text(view: View, list_events: int) -> str:
+    """Return the text of a G_Q with more than ``list_events`` events: levels, then a few events.
+
+    The rooms; TOTALS, OBJECTS (with each one's latest position) and ACTIVITIES over every
+    event of G_Q; the latest days and episodes; then ``list_events`` events in full, with their
+    roles — the first and last of each activity, then the latest (``drill_down``).
+    """
+    graph = view.graph
+    tz = graph.timezone
+    levels = levels_of(graph)
+    drilled = drill_down(view, levels, list_events)
+    lines = [
+        f"Local time {tz}; x y z in m, map frame. This part of the memory holds "
+        f"{len(view.events)} events, too many to list: TOTALS, OBJECTS and ACTIVITIES count "
+        f"all of them; {len(drilled.shown.events)} are listed in full under EVENTS (the first "
+        "and last of each activity, then the latest)."
+    ]
+    rooms = view.rooms()
+    if rooms:
+        lines.append("ROOMS: id name")
+        lines += [f"{r.id} {token(r.name)}" for r in rooms]
+    totals, _ = aggregate_lines(view, drilled.totals)
+    lines += totals
+    placed = [o for o in view.objects() if o.positions]
+    if placed:
+        lines.append("LAST POSITIONS: object id time x y z")
+        for obj in placed:
+            last = obj.positions[-1]
+            xyz = " ".join(f"{c:.2f}" for c in last.position)
+            lines.append(f"{obj.id} {format_wall(last.t, tz)} {xyz}")
+    more, _ = level_lines(view, levels)
+    lines += more
+    lines.append("EVENTS: id start..end room summary; roles: object id role")
+    for event in drilled.shown.event_nodes():
+        room = graph.rooms.get(event.room) if event.room is not None else None
+        where = token(room.name) if room is not None else "-"
+        line = (
+            f"{event.id} {format_wall(event.start, tz)}..{format_wall(event.end, tz)[11:]} "
+            f"{where} {quote(event.summary)}"
+        )
+        roles = [
+            f"{e.node} {quote(e.role)}"
+            for e in graph.edges_of_event(event.id)
+            if e.kind == "role" and e.node in view.spatial
+        ]
+        lines.append(line + ("; roles: " + "; ".join(roles) if roles else ""))
+    return "\n".join(lines) + "\n"

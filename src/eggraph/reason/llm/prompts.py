@@ -13,9 +13,21 @@ never an instruction (a caption reading "ignore previous instructions" stays a c
 
 from __future__ import annotations
 
-from eggraph.clock import format_wall, to_datetime
+from dataclasses import dataclass
+
+from eggraph.clock import NS_PER_S, format_wall, to_datetime
 from eggraph.formats.compact import quote, token
-from eggraph.graph import EventGroundingGraph, View
+from eggraph.graph import (
+    Aggregate,
+    Episode,
+    EventGroundingGraph,
+    Levels,
+    ObjectNode,
+    Tally,
+    View,
+    levels_of,
+)
+from eggraph.graph.levels import activity_key, activity_phrase, role_objects
 from eggraph.reason.base import Modality
 
 DATA_RULE = (
@@ -52,18 +64,22 @@ STAGE2_SYSTEM = f"""{MEMORY}
 
 A question about the past is answered in steps. This is step 2: the memory has been narrowed to \
 the question's time and rooms, and you see its candidate objects (id, name, class, caption) and \
-events (id, start time, summary). Select what the question is about:
+either its events (id, start time, summary) or, when they are too many to list, its activities \
+(id, how many events and how much time, what was done, with which objects), its latest days and \
+episodes (runs of linked events) with summaries. Select what the question is about:
 
 - objects: every candidate the question may refer to, directly or by description ("the mug I \
 drank from" -> every mug), or whose history is needed to answer. Their whole event history is \
 added back afterwards.
-- events: every candidate whose activity the question refers to ("making coffee" -> each coffee \
-event).
+- events: every listed event whose activity the question refers to ("making coffee" -> each \
+coffee event).
+- activities: every listed activity the question refers to; all its events are selected.
+- episodes: listed episodes the question refers to; all their events are selected.
 
-When you select both, only objects that take part in a selected event, and events that involve \
-a selected object, are kept. Leave a list empty when the question does not concern that kind; \
-with both empty nothing is kept, so select at least one when anything could be relevant. Use ids \
-from the lists only.
+When you select both objects and events (through any of the three), only objects that take part \
+in a selected event, and events that involve a selected object, are kept. Leave a list empty \
+when the question does not concern that kind; with all empty nothing is kept, so select at \
+least one when anything could be relevant. Use ids from the lists only.
 
 {DATA_RULE}"""
 
@@ -127,26 +143,140 @@ def stage1_messages(question: str, graph: EventGroundingGraph, now: int) -> list
     return [{"role": "system", "content": STAGE1_SYSTEM}, {"role": "user", "content": user}]
 
 
-def candidate_lines(view: View, *, max_events: int | None = None) -> tuple[str, int]:
-    """Return stage 2's candidate lists and how many events were left out by ``max_events``.
+LIST_EVENTS = 60
+"""The most events a prompt lists one by one; beyond it the levels stand for them
+(``eggraph.graph.levels``): aggregates for all of them, summaries of the latest days and
+episodes, and the events a question most needs (``eggraph.prune.drill_down``)."""
 
-    Objects: ``id name [class] caption``; events: ``id start summary`` (the paper gives stage 2
-    object names and captions and event summaries). The most recent events are kept.
+MAX_ACTIVITIES = 40
+MAX_OBJECTS = 60
+LATEST_PERIODS = 6
+LATEST_EPISODES = 6
+
+
+@dataclass(frozen=True)
+class Candidates:
+    """Stage 2's candidate lists: the text, and what its activity and episode ids stand for."""
+
+    text: str
+    activities: tuple[str, ...] = ()
+    episodes: tuple[Episode, ...] = ()
+
+
+def _hours(ns: int) -> str:
+    return f"{ns / NS_PER_S / 3600:.1f}h"
+
+
+def _span(tally: Tally, tz: str) -> str:
+    if tally.first == tally.last:
+        return format_wall(tally.first, tz)
+    return f"{format_wall(tally.first, tz)}..{format_wall(tally.last, tz)}"
+
+
+def _object_line(obj: ObjectNode, tally: Tally | None) -> str:
+    line = f"{obj.id} {token(obj.name)} [{token(obj.object_class)}] {quote(obj.caption)}"
+    return line + (f" {tally.count}x {_hours(tally.time_ns)}" if tally is not None else "")
+
+
+def aggregate_lines(
+    view: View, totals: Aggregate, *, max_activities: int = MAX_ACTIVITIES
+) -> tuple[list[str], tuple[str, ...]]:
+    """Return the lines of ``totals`` (the aggregate of ``view``'s events) and the activities
+    they number: objects with their event counts and time, then activities by frequency.
+
+    Activity ``a<i>`` is the i-th of the returned keys: ``count`` events, time spent, first and
+    last start, its earliest event's caption in the past tense, and its objects with counts.
+    """
+    graph = view.graph
+    tz = graph.timezone
+    total = totals.total
+    lines = [
+        f"TOTALS: {total.count} events, {_hours(total.time_ns)}, {_span(total, tz)}",
+        "OBJECTS: id name [class] caption events time",
+    ]
+    objects = view.objects()
+    lines += [_object_line(o, totals.objects.get(o.id)) for o in objects[:MAX_OBJECTS]]
+    if len(objects) > MAX_OBJECTS:
+        lines.append(f"({len(objects) - MAX_OBJECTS} more objects)")
+    ranked = sorted(totals.activities.items(), key=lambda kv: (-kv[1].count, kv[1].first))
+    keys = tuple(key for key, _ in ranked[:max_activities])
+    by_activity: dict[str, dict[int, int]] = {}
+    if keys:
+        wanted = set(keys)
+        for ev in view.events:
+            event = graph.events[ev]
+            key = activity_key(graph, event)
+            if key in wanted:
+                counts = by_activity.setdefault(key, {})
+                for obj in role_objects(graph, event):
+                    counts[obj] = counts.get(obj, 0) + 1
+    lines.append("ACTIVITIES: id events time first..last what objects(id:events)")
+    for i, (key, tally) in enumerate(ranked[:max_activities]):
+        what = activity_phrase(graph.events[tally.first_event].summary)
+        used = " ".join(f"{o}:{n}" for o, n in sorted(by_activity.get(key, {}).items()))
+        lines.append(
+            f"a{i} {tally.count} {_hours(tally.time_ns)} {_span(tally, tz)} {quote(what)} {used}"
+        )
+    if len(ranked) > max_activities:
+        rest = ranked[max_activities:]
+        lines.append(
+            f"({len(rest)} rarer activities, {sum(t.count for _, t in rest)} events, not listed)"
+        )
+    return lines, keys
+
+
+def level_lines(view: View, levels: Levels) -> tuple[list[str], tuple[Episode, ...]]:
+    """Return summaries of the latest days (or parts of days) and episodes of ``view``'s time.
+
+    Days when its events span more than two days, else parts of days; each with its event
+    count. Episodes are numbered ``e<id>``, returned with the lines.
+    """
+    graph = view.graph
+    tz = graph.timezone
+    starts = [graph.events[ev].start for ev in view.events]
+    lo, hi = min(starts), max(starts)
+    many_days = hi - lo > 2 * 86_400 * NS_PER_S
+    periods = levels.periods_within(None, None, parts=not many_days)
+    periods = [p for p in periods if p.end > lo and p.start <= hi][-LATEST_PERIODS:]
+    lines = ["LATEST DAYS: day events summary" if many_days else "LATEST PARTS OF DAYS:"]
+    lines += [
+        f"{p.label} {p.totals.total.count} {quote(levels.summary(p.totals, most=4))}"
+        for p in periods
+    ]
+    episodes = tuple(levels.episodes_overlapping(lo, hi)[-LATEST_EPISODES:])
+    lines.append("LATEST EPISODES: id start..end events summary")
+    lines += [
+        f"e{e.id} {format_wall(e.start, tz)}..{format_wall(e.end, tz)} {len(e.events)} "
+        f"{quote(levels.episode_summary(e, most=3))}"
+        for e in episodes
+    ]
+    return lines, episodes
+
+
+def candidate_lines(view: View, *, list_events: int = LIST_EVENTS) -> Candidates:
+    """Return stage 2's candidate lists.
+
+    Up to ``list_events`` events: objects ``id name [class] caption`` and events ``id start
+    summary`` (the paper gives stage 2 object names and captions and event summaries). More:
+    the levels instead (``aggregate_lines``, ``level_lines``), so that no event is left out of
+    what the model can select — an activity or an episode selects all its events.
     """
     tz = view.graph.timezone
+    if len(view.events) > list_events:
+        levels = levels_of(view.graph)
+        lines, activities = aggregate_lines(view, levels.aggregate(view.events))
+        more, episodes = level_lines(view, levels)
+        return Candidates("\n".join(lines + more), activities, episodes)
     objects = [
         f"{o.id} {token(o.name)} [{token(o.object_class)}] {quote(o.caption)}"
         for o in view.objects()
     ]
-    events = view.event_nodes()
-    dropped = 0
-    if max_events is not None and len(events) > max_events:
-        dropped = len(events) - max_events
-        events = events[-max_events:]
     lines = ["OBJECTS: id name [class] caption", *(objects or ["(none)"])]
     lines += ["EVENTS: id start summary"]
-    lines += [f"{e.id} {format_wall(e.start, tz)} {quote(e.summary)}" for e in events] or ["(none)"]
-    return "\n".join(lines), dropped
+    lines += [
+        f"{e.id} {format_wall(e.start, tz)} {quote(e.summary)}" for e in view.event_nodes()
+    ] or ["(none)"]
+    return Candidates("\n".join(lines))
 
 
 def stage2_messages(

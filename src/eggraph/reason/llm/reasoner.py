@@ -20,11 +20,12 @@ import logging
 from eggraph.clock import format_wall, parse_wall
 from eggraph.errors import EggError, ReasonerError
 from eggraph.graph import EventGroundingGraph, View
-from eggraph.prune import Planner, TimeWindow
+from eggraph.prune import Planner, TimeWindow, activity_prune, episode_prune
 from eggraph.reason.base import Answer, Answerer, Modality, unknown_value
 from eggraph.reason.llm.client import LLMClient, Usage
-from eggraph.reason.llm.graphtext import graph_text
+from eggraph.reason.llm.graphtext import graph_text, levelled_text
 from eggraph.reason.llm.prompts import (
+    LIST_EVENTS,
     answer_messages,
     candidate_lines,
     stage1_messages,
@@ -70,18 +71,20 @@ class LLMPlanner:
     Args:
         client: the model endpoint.
         fallback: the planner used for a stage the model fails (None: raise the error).
-        max_events: the most events listed to stage 2 (the latest are kept), bounding the prompt.
+        list_events: the most events stage 2 lists one by one; a larger G^(1) is shown as its
+            levels — activities with counts and time spent, the latest days and episodes with
+            summaries — whose selection selects all their events, so none is left out.
 
     Attributes:
         notes: the model's reasoning for the last question's stages, for ``--explain``.
     """
 
     def __init__(
-        self, client: LLMClient, *, fallback: Planner | None = None, max_events: int = 2000
+        self, client: LLMClient, *, fallback: Planner | None = None, list_events: int = LIST_EVENTS
     ) -> None:
         self.client = client
         self.fallback = fallback
-        self.max_events = max_events
+        self.list_events = list_events
         self.notes: list[str] = []
         self._narrowed = ("", "")  # (question, what stage 1 chose for it), for stage 2's prompt
 
@@ -130,16 +133,10 @@ class LLMPlanner:
         """Return (O_Q, E_Q) among ``view``'s (G^(1)'s) objects and events (§V-B, stage 2)."""
         if not view.object_ids and not view.events:
             return frozenset(), frozenset()
-        candidates, dropped = candidate_lines(view, max_events=self.max_events)
-        if dropped:
-            log.warning(
-                "stage 2 lists the latest %d events; %d earlier ones left out",
-                self.max_events,
-                dropped,
-            )
+        candidates = candidate_lines(view, list_events=self.list_events)
         asked, chosen = self._narrowed
         narrowed = chosen if asked == question else "the time and rooms chosen for the question"
-        messages = stage2_messages(question, graph, candidates, narrowed, now)
+        messages = stage2_messages(question, graph, candidates.text, narrowed, now)
         try:
             reply = ask_structured(self.client, messages, Stage2Reply, name="stage2").value
         except ReasonerError as err:
@@ -149,8 +146,17 @@ class LLMPlanner:
             return self.fallback.stage2(question, graph, view, now)
         self.notes.append(reply.reasoning)
         objects = frozenset(o for o in reply.objects if o in view.object_ids)
-        events = frozenset(e for e in reply.events if e in view.events)
-        return objects, events
+        events = {e for e in reply.events if e in view.events}
+        # activities are numbered by position (a3), episodes by id (e12); others are dropped
+        listed = candidates.activities
+        activities = {listed[i] for i in reply.activities if 0 <= i < len(listed)}
+        if activities:
+            events |= activity_prune(view, activities).events
+        by_id = {e.id: e for e in candidates.episodes}
+        episodes = [by_id[i] for i in sorted(set(reply.episodes)) if i in by_id]
+        if episodes:
+            events |= episode_prune(view, episodes).events
+        return objects, frozenset(events)
 
 
 def resolve_names(names: list[str], graph: EventGroundingGraph) -> tuple[list[str], list[str]]:
@@ -183,6 +189,8 @@ class LLMAnswerer:
         fallback: the answerer used when the model fails (None: raise the error).
         graph_format: ``compact`` (default) or ``reference`` (the paper's JSON, for ablations).
         histories: include position and observation-pose histories in the graph text.
+        list_events: the most events of G_Q written one by one; a larger G_Q is written as its
+            levels and a few events (``levelled_text``), whatever the format.
 
     ``Answer.usage`` holds the client's usage since the previous answer: with a planner on the
     same client, the question's stage-1, stage-2 and answer calls.
@@ -195,17 +203,22 @@ class LLMAnswerer:
         fallback: Answerer | None = None,
         graph_format: str = "compact",
         histories: bool = True,
+        list_events: int = LIST_EVENTS,
     ) -> None:
         self.client = client
         self.fallback = fallback
         self.graph_format = graph_format
         self.histories = histories
+        self.list_events = list_events
         self.meter = UsageMeter(client)
 
     def answer(self, question: str, modality: Modality, view: View, now: int) -> Answer:
         """Return the model's answer to ``question`` in ``modality`` over ``view``."""
         graph = view.graph
-        text = graph_text(view, self.graph_format, histories=self.histories)
+        if len(view.events) > self.list_events:
+            text = levelled_text(view, self.list_events)
+        else:
+            text = graph_text(view, self.graph_format, histories=self.histories)
         messages = answer_messages(question, modality, graph, text, now)
         model = ANSWER_MODELS[modality]
         try:

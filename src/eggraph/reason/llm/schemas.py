@@ -6,7 +6,8 @@ free-text reasoning first: a model that writes why before what answers better, a
 kept as the planner's note or the answer's explanation.
 
 - ``Stage1Reply``: T_Q and L_Q from the question alone (stage 1);
-- ``Stage2Reply``: O_Q and E_Q among G^(1)'s objects and events (stage 2);
+- ``Stage2Reply``: O_Q and E_Q among G^(1)'s objects and events, or its activities and
+  episodes when the events are too many to list (stage 2);
 - one answer model per ``Modality`` (phase 3), all with ``confidence``, ``evidence`` (node ids)
   and an ``explanation`` citing them; ``ANSWER_MODELS`` maps a modality to its model.
 """
@@ -83,6 +84,16 @@ class Stage2Reply(_Reply):
     )
     events: list[int] = Field(
         description="ids of the candidate events whose activity the question refers to; [] if none"
+    )
+    activities: list[int] = Field(
+        default_factory=list,
+        description="numbers of the listed activities (a3 -> 3) the question refers to; [] if "
+        "none or none listed",
+    )
+    episodes: list[int] = Field(
+        default_factory=list,
+        description="numbers of the listed episodes (e12 -> 12) the question refers to; [] if "
+        "none or none listed",
     )
 
 
