@@ -16,6 +16,7 @@ from eggraph.errors import GraphError
 from eggraph.graph import EventGroundingGraph, Levels, levels_of
 from eggraph.graph.levels import PARTS, activity_key, activity_phrase, compose_summary
 from eggraph.ingest.builder import build_graph
+from eggraph.prune import TimeWindow, time_prune
 
 sim = pytest.importorskip("eggraph.sim")
 
@@ -119,13 +120,18 @@ def test_periods_count_each_event_once_in_the_local_part_of_day_it_starts_in(
     )
 
 
-def test_totals_over_a_window_match_counting_its_events(week: EventGroundingGraph) -> None:
+@pytest.mark.parametrize(("begin_h", "end_h"), [(9, 96), (0, 200), (13.5, 14.2), (30, 1000)])
+def test_totals_over_a_window_count_the_events_of_time_pruning(
+    week: EventGroundingGraph, begin_h: float, end_h: float
+) -> None:
     levels = levels_of(week)
     span = week.time_span()
     assert span is not None
-    start, end = span[0] + 9 * 3600 * NS_PER_S, span[0] + 4 * 86_400 * NS_PER_S
+    start = span[0] + int(begin_h * 3600 * NS_PER_S)
+    end = span[0] + int(end_h * 3600 * NS_PER_S)
     totals = levels.totals(start, end)
-    inside = [i for i, e in week.events.items() if start <= e.start <= end]
+    assert totals.total.count == len(time_prune(week.view(), TimeWindow(start, end)).events)
+    inside = [i for i, e in week.events.items() if start <= e.start and e.end <= end]
     assert totals.total.count == len(inside)
     direct = levels.aggregate(inside)
     assert totals.activities.keys() == direct.activities.keys()

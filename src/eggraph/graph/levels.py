@@ -41,7 +41,7 @@ from __future__ import annotations
 
 import re
 from bisect import bisect_left, bisect_right
-from collections.abc import Iterable, Iterator
+from collections.abc import Iterable
 from dataclasses import dataclass, field
 from datetime import date, datetime, timedelta
 from functools import lru_cache
@@ -119,13 +119,19 @@ class Aggregate:
     activities: dict[str, Tally] = field(default_factory=dict)
     objects: dict[int, Tally] = field(default_factory=dict)
     rooms: dict[int, Tally] = field(default_factory=dict)
+    used: dict[str, dict[int, int]] = field(default_factory=dict)
+    """Per activity, how many of its events each object played a role in."""
 
     def add(self, event: EventNode, activity: str, objects: Iterable[int]) -> None:
         """Count ``event`` of ``activity`` with its role ``objects``."""
         self.total.add(event)
         _tally(self.activities, activity).add(event)
+        used = self.used.get(activity)
+        if used is None:
+            used = self.used[activity] = {}
         for obj in objects:
             _tally(self.objects, obj).add(event)
+            used[obj] = used.get(obj, 0) + 1
         if event.room is not None:
             _tally(self.rooms, event.room).add(event)
 
@@ -135,6 +141,10 @@ class Aggregate:
         _merge_tallies(self.activities, other.activities)
         _merge_tallies(self.objects, other.objects)
         _merge_tallies(self.rooms, other.rooms)
+        for activity, theirs in other.used.items():
+            mine = self.used.setdefault(activity, {})
+            for obj, n in theirs.items():
+                mine[obj] = mine.get(obj, 0) + n
 
 
 _K = TypeVar("_K")
@@ -217,6 +227,7 @@ class Levels:
         self._days: dict[date, Period] = {}
         self._last_part: Period | None = None  # the part the last counted event fell in
         self._keys: dict[tuple[int, ...], str] = {}  # role objects -> activity, computed once
+        self._longest = 0  # the longest event's duration (ns), which ``totals`` needs
         self._timelines: dict[int, tuple[list[int], list[int]]] = {}  # object -> (ids, starts)
         self._frontier: tuple[int, int] | None = None  # (start, id) of the last folded event
         self._pending: list[int] = list(graph.events_in_order())
@@ -302,6 +313,7 @@ class Levels:
             part = self._part(local.date(), _part_of(local.hour))
             self._last_part = part
         part.totals.add(event, activity, objects)
+        self._longest = max(self._longest, event.end - event.start)
         self._days.pop(part.day, None)
 
     def _part(self, day: date, part: str) -> Period:
@@ -364,24 +376,32 @@ class Levels:
         return sorted(wanted, key=lambda p: p.start)
 
     def totals(self, start: int | None, end: int | None) -> Aggregate:
-        """Return the aggregate of the events that start in [start, end] (ns; None = unbounded).
+        """Return the aggregate of the events with T ⊆ [start, end] (ns; None = unbounded) —
+        F^T's rule (§IV-B), so it counts exactly the events of F^T(G, T_Q).
 
-        Whole parts of days inside the window are read from their aggregates — O(periods) —
-        and only the events of the partly covered parts at its two ends are counted one by one.
+        The parts of days inside the window whose events cannot outlast it (a part ending at
+        least the longest event's duration before ``end``) are read from their aggregates —
+        O(periods); only the events around the window's two ends are counted one by one.
         """
-        inside = self.periods_within(start, end)
+        self.current()
+        graph = self.graph
+        longest = self._longest
+        inside = [
+            p for p in self.periods_within(start, end) if end is None or p.end - 1 + longest <= end
+        ]
         result = Aggregate()
         for period in inside:
             result.merge(period.totals)
-        graph = self.graph
-        covered = [(p.start, p.end) for p in inside]
-        lo = start if start is not None else (graph.time_span() or (0, 0))[0]
-        edges = [(lo, covered[0][0] - 1), (covered[-1][1], end)] if covered else [(lo, end)]
-        for a, b in edges:
-            if b is not None and b < a:
+        # the events that start in [a, b] — before the first and after the last part read
+        # whole — and lie inside the window
+        starts = [(start, inside[0].start - 1), (inside[-1].end, end)] if inside else [(start, end)]
+        for a, b in starts:
+            if a is not None and b is not None and b < a:
                 continue
-            for event_id in _starting_within(graph, a, b):
+            for event_id in graph.events_within(a, end):
                 event = graph.events[event_id]
+                if b is not None and event.start > b:
+                    break
                 result.add(event, activity_key(graph, event), role_objects(graph, event))
         return result
 
@@ -542,13 +562,6 @@ def activity_phrase(caption: str) -> str:
 
 def _part_of(hour: int) -> str:
     return next(name for name, lo, hi in PARTS if lo <= hour < hi)
-
-
-def _starting_within(graph: EventGroundingGraph, start: int, end: int | None) -> Iterator[int]:
-    """Yield the events that start in [start, end] (any end), in start order."""
-    for event_id in graph.events_overlapping(start, end):
-        if graph.events[event_id].start >= start:
-            yield event_id
 
 
 _LEVELS: WeakKeyDictionary[EventGroundingGraph, Levels] = WeakKeyDictionary()

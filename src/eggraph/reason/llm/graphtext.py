@@ -53,12 +53,32 @@ def graph_text(view: View, format: str = "compact", *, histories: bool = True) -
     return writer(view, histories)
 
 
-def levelled_text(view: View, list_events: int) -> str:
-    """Return the text of a G_Q with more than ``list_events`` events: levels, then a few events.
+LIST_SAMPLES = 400
+"""The most history entries (position samples and room or support edges, over G_Q's objects)
+written one by one; beyond them ``levelled_text`` gives each object's latest ones only."""
 
-    The rooms; TOTALS, OBJECTS (with each one's latest position) and ACTIVITIES over every
-    event of G_Q; the latest days and episodes; then ``list_events`` events in full, with their
-    roles — the first and last of each activity, then the latest (``drill_down``).
+
+def needs_levels(view: View, list_events: int) -> bool:
+    """Return whether ``view`` is too large to write whole: more than ``list_events`` events,
+    or its objects' histories more than ``LIST_SAMPLES`` entries (a year of a mug's moves)."""
+    if len(view.events) > list_events:
+        return True
+    graph = view.graph
+    entries = 0
+    for obj in view.objects():
+        entries += len(obj.positions) + len(graph.parent_edges(obj.id))
+        if entries > LIST_SAMPLES:
+            return True
+    return False
+
+
+def levelled_text(view: View, list_events: int) -> str:
+    """Return the text of a G_Q too large to write whole: levels, then a few events.
+
+    The rooms; TOTALS, OBJECTS and ACTIVITIES over every event of G_Q; each object's latest
+    position, room and support and every room it was ever in (from its spatial edges); the
+    latest days and episodes; then ``list_events`` events in full, with their roles — the first
+    and last of each activity, then the latest (``drill_down``).
     """
     graph = view.graph
     tz = graph.timezone
@@ -66,9 +86,9 @@ def levelled_text(view: View, list_events: int) -> str:
     drilled = drill_down(view, levels, list_events)
     lines = [
         f"Local time {tz}; x y z in m, map frame. This part of the memory holds "
-        f"{len(view.events)} events, too many to list: TOTALS, OBJECTS and ACTIVITIES count "
-        f"all of them; {len(drilled.shown.events)} are listed in full under EVENTS (the first "
-        "and last of each activity, then the latest)."
+        f"{len(view.events)} events and long histories, too many to list: TOTALS, OBJECTS and "
+        f"ACTIVITIES count all of them; {len(drilled.shown.events)} events are listed in full "
+        "under EVENTS (the first and last of each activity, then the latest)."
     ]
     rooms = view.rooms()
     if rooms:
@@ -76,14 +96,32 @@ def levelled_text(view: View, list_events: int) -> str:
         lines += [f"{r.id} {token(r.name)}" for r in rooms]
     totals, _ = aggregate_lines(view, drilled.totals)
     lines += totals
-    placed = [o for o in view.objects() if o.positions]
-    if placed:
-        lines.append("LAST POSITIONS: object id time x y z")
-        for obj in placed:
+    objects = view.objects()
+    if objects:
+        lines.append(
+            "LATEST: object id; at time x y z; in room since; on|in holder since; ever in rooms"
+        )
+    for obj in objects:
+        parts = [str(obj.id)]
+        if obj.positions:
             last = obj.positions[-1]
             xyz = " ".join(f"{c:.2f}" for c in last.position)
-            lines.append(f"{obj.id} {format_wall(last.t, tz)} {xyz}")
-    more, _ = level_lines(view, levels)
+            parts.append(f"at {format_wall(last.t, tz)} {xyz}")
+        edges = sorted(graph.parent_edges(obj.id), key=lambda e: (e.start, e.id))
+        in_rooms = [e for e in edges if e.parent in graph.rooms]
+        held = [e for e in edges if e.parent in graph.objects]
+        if in_rooms:
+            e = in_rooms[-1]
+            parts.append(f"in {token(graph.rooms[e.parent].name)} since {format_wall(e.start, tz)}")
+        if held and held[-1].end is None:
+            e = held[-1]
+            holder = token(graph.objects[e.parent].name)
+            parts.append(f"{e.relation} {e.parent} {holder} since {format_wall(e.start, tz)}")
+        ever = sorted({graph.rooms[e.parent].name for e in in_rooms})
+        if ever:
+            parts.append("ever in " + " ".join(token(name) for name in ever))
+        lines.append("; ".join(parts))
+    more, _ = level_lines(view, levels) if view.events else ([], ())
     lines += more
     lines.append("EVENTS: id start..end room summary; roles: object id role")
     for event in drilled.shown.event_nodes():

@@ -27,7 +27,8 @@ from eggraph.graph import (
     View,
     levels_of,
 )
-from eggraph.graph.levels import activity_key, activity_phrase, role_objects
+from eggraph.graph.levels import activity_phrase
+from eggraph.prune import TimeWindow
 from eggraph.reason.base import Modality
 
 DATA_RULE = (
@@ -148,10 +149,11 @@ LIST_EVENTS = 60
 (``eggraph.graph.levels``): aggregates for all of them, summaries of the latest days and
 episodes, and the events a question most needs (``eggraph.prune.drill_down``)."""
 
-MAX_ACTIVITIES = 40
+MAX_ACTIVITIES = 30
 MAX_OBJECTS = 60
-LATEST_PERIODS = 6
-LATEST_EPISODES = 6
+TOP_OBJECTS = 4
+LATEST_PERIODS = 4
+LATEST_EPISODES = 4
 
 
 @dataclass(frozen=True)
@@ -168,9 +170,11 @@ def _hours(ns: int) -> str:
 
 
 def _span(tally: Tally, tz: str) -> str:
-    if tally.first == tally.last:
-        return format_wall(tally.first, tz)
-    return f"{format_wall(tally.first, tz)}..{format_wall(tally.last, tz)}"
+    """Return first..last start: to the second within a day, else as dates (fewer tokens)."""
+    first, last = format_wall(tally.first, tz), format_wall(tally.last, tz)
+    if first == last:
+        return first
+    return f"{first}..{last[11:]}" if first[:10] == last[:10] else f"{first[:10]}..{last[:10]}"
 
 
 def _object_line(obj: ObjectNode, tally: Tally | None) -> str:
@@ -200,20 +204,11 @@ def aggregate_lines(
         lines.append(f"({len(objects) - MAX_OBJECTS} more objects)")
     ranked = sorted(totals.activities.items(), key=lambda kv: (-kv[1].count, kv[1].first))
     keys = tuple(key for key, _ in ranked[:max_activities])
-    by_activity: dict[str, dict[int, int]] = {}
-    if keys:
-        wanted = set(keys)
-        for ev in view.events:
-            event = graph.events[ev]
-            key = activity_key(graph, event)
-            if key in wanted:
-                counts = by_activity.setdefault(key, {})
-                for obj in role_objects(graph, event):
-                    counts[obj] = counts.get(obj, 0) + 1
-    lines.append("ACTIVITIES: id events time first..last what objects(id:events)")
+    lines.append("ACTIVITIES: id events time first..last what objects(id:events, the most used)")
     for i, (key, tally) in enumerate(ranked[:max_activities]):
         what = activity_phrase(graph.events[tally.first_event].summary)
-        used = " ".join(f"{o}:{n}" for o, n in sorted(by_activity.get(key, {}).items()))
+        top = sorted(totals.used.get(key, {}).items(), key=lambda kv: (-kv[1], kv[0]))
+        used = " ".join(f"{o}:{n}" for o, n in top[:TOP_OBJECTS])
         lines.append(
             f"a{i} {tally.count} {_hours(tally.time_ns)} {_span(tally, tz)} {quote(what)} {used}"
         )
@@ -240,7 +235,7 @@ def level_lines(view: View, levels: Levels) -> tuple[list[str], tuple[Episode, .
     periods = [p for p in periods if p.end > lo and p.start <= hi][-LATEST_PERIODS:]
     lines = ["LATEST DAYS: day events summary" if many_days else "LATEST PARTS OF DAYS:"]
     lines += [
-        f"{p.label} {p.totals.total.count} {quote(levels.summary(p.totals, most=4))}"
+        f"{p.label} {p.totals.total.count} {quote(levels.summary(p.totals, most=3))}"
         for p in periods
     ]
     episodes = tuple(levels.episodes_overlapping(lo, hi)[-LATEST_EPISODES:])
@@ -253,18 +248,24 @@ def level_lines(view: View, levels: Levels) -> tuple[list[str], tuple[Episode, .
     return lines, episodes
 
 
-def candidate_lines(view: View, *, list_events: int = LIST_EVENTS) -> Candidates:
+def candidate_lines(
+    view: View, *, list_events: int = LIST_EVENTS, totals: Aggregate | None = None
+) -> Candidates:
     """Return stage 2's candidate lists.
 
     Up to ``list_events`` events: objects ``id name [class] caption`` and events ``id start
     summary`` (the paper gives stage 2 object names and captions and event summaries). More:
     the levels instead (``aggregate_lines``, ``level_lines``), so that no event is left out of
-    what the model can select — an activity or an episode selects all its events.
+    what the model can select — an activity or an episode selects all its events. ``totals``
+    is the aggregate of ``view``'s events when the caller has it from the periods
+    (``Levels.totals`` of stage 1's window); otherwise they are counted.
     """
     tz = view.graph.timezone
     if len(view.events) > list_events:
         levels = levels_of(view.graph)
-        lines, activities = aggregate_lines(view, levels.aggregate(view.events))
+        if totals is None:
+            totals = levels.aggregate(view.events)
+        lines, activities = aggregate_lines(view, totals)
         more, episodes = level_lines(view, levels)
         return Candidates("\n".join(lines + more), activities, episodes)
     objects = [
@@ -277,6 +278,14 @@ def candidate_lines(view: View, *, list_events: int = LIST_EVENTS) -> Candidates
         f"{e.id} {format_wall(e.start, tz)} {quote(e.summary)}" for e in view.event_nodes()
     ] or ["(none)"]
     return Candidates("\n".join(lines))
+
+
+def stage1_totals(graph: EventGroundingGraph, window: TimeWindow | None) -> Aggregate:
+    """Return the aggregate of F^T(G, ``window``)'s events, read from the periods."""
+    levels = levels_of(graph)
+    if window is None:
+        return levels.totals(None, None)
+    return levels.totals(window.start, window.end)
 
 
 def stage2_messages(

@@ -23,12 +23,13 @@ from eggraph.graph import EventGroundingGraph, View
 from eggraph.prune import Planner, TimeWindow, activity_prune, episode_prune
 from eggraph.reason.base import Answer, Answerer, Modality, unknown_value
 from eggraph.reason.llm.client import LLMClient, Usage
-from eggraph.reason.llm.graphtext import graph_text, levelled_text
+from eggraph.reason.llm.graphtext import graph_text, levelled_text, needs_levels
 from eggraph.reason.llm.prompts import (
     LIST_EVENTS,
     answer_messages,
     candidate_lines,
     stage1_messages,
+    stage1_totals,
     stage2_messages,
 )
 from eggraph.reason.llm.schemas import ANSWER_MODELS, AnswerReply, Stage1Reply, Stage2Reply
@@ -87,6 +88,7 @@ class LLMPlanner:
         self.list_events = list_events
         self.notes: list[str] = []
         self._narrowed = ("", "")  # (question, what stage 1 chose for it), for stage 2's prompt
+        self._stage1: tuple[str, TimeWindow | None, frozenset[int] | None] = ("", None, None)
 
     def stage1(
         self, question: str, graph: EventGroundingGraph, now: int
@@ -111,6 +113,7 @@ class LLMPlanner:
         names = sorted(graph.rooms[r].name for r in rooms) if rooms is not None else []
         chosen = f"{_window_text(window, graph.timezone)}; {', '.join(names) or 'all rooms'}"
         self._narrowed = (question, chosen)
+        self._stage1 = (question, window, rooms)
         return window, rooms
 
     @staticmethod
@@ -133,7 +136,12 @@ class LLMPlanner:
         """Return (O_Q, E_Q) among ``view``'s (G^(1)'s) objects and events (§V-B, stage 2)."""
         if not view.object_ids and not view.events:
             return frozenset(), frozenset()
-        candidates = candidate_lines(view, list_events=self.list_events)
+        asked, window, rooms = self._stage1
+        totals = None
+        if asked == question and rooms is None and len(view.events) > self.list_events:
+            # G^(1) = F^T(G, T_Q): its counts are the periods' (no event is walked)
+            totals = stage1_totals(graph, window)
+        candidates = candidate_lines(view, list_events=self.list_events, totals=totals)
         asked, chosen = self._narrowed
         narrowed = chosen if asked == question else "the time and rooms chosen for the question"
         messages = stage2_messages(question, graph, candidates.text, narrowed, now)
@@ -181,6 +189,10 @@ def resolve_names(names: list[str], graph: EventGroundingGraph) -> tuple[list[st
     return kept, rejected
 
 
+ANSWER_EVENTS = 24
+"""The events a levelled answer prompt lists in full (with roles, ~45 tokens each)."""
+
+
 class LLMAnswerer:
     """An ``Answerer`` that asks the model over the serialized G_Q (§V-B, phase 3).
 
@@ -189,8 +201,9 @@ class LLMAnswerer:
         fallback: the answerer used when the model fails (None: raise the error).
         graph_format: ``compact`` (default) or ``reference`` (the paper's JSON, for ablations).
         histories: include position and observation-pose histories in the graph text.
-        list_events: the most events of G_Q written one by one; a larger G_Q is written as its
-            levels and a few events (``levelled_text``), whatever the format.
+        list_events: the most events of G_Q written whole; a larger G_Q (or one with long
+            histories) is written as its levels and ``ANSWER_EVENTS`` events
+            (``levelled_text``), whatever the format.
 
     ``Answer.usage`` holds the client's usage since the previous answer: with a planner on the
     same client, the question's stage-1, stage-2 and answer calls.
@@ -215,8 +228,8 @@ class LLMAnswerer:
     def answer(self, question: str, modality: Modality, view: View, now: int) -> Answer:
         """Return the model's answer to ``question`` in ``modality`` over ``view``."""
         graph = view.graph
-        if len(view.events) > self.list_events:
-            text = levelled_text(view, self.list_events)
+        if needs_levels(view, self.list_events):
+            text = levelled_text(view, ANSWER_EVENTS)
         else:
             text = graph_text(view, self.graph_format, histories=self.histories)
         messages = answer_messages(question, modality, graph, text, now)
