@@ -61,6 +61,8 @@ class CarefulModel:
         self.question = ""
         self.now = 0
         self.tokens: dict[str, list[int]] = defaultdict(list)
+        self.over: list[tuple[str, int, str]] = []
+        self.dump: Path | None = None
 
     def ask(self, question: str, now: int) -> None:
         """Set the question the next requests are about."""
@@ -71,6 +73,10 @@ class CarefulModel:
         text = "\n".join(str(m.get("content") or "") for m in body["messages"])
         phase = "answer" if name.startswith("answer_") else name
         self.tokens[phase].append(count_tokens(text))
+        if self.tokens[phase][-1] > 4000:
+            self.over.append((phase, self.tokens[phase][-1], self.question))
+            if self.dump is not None:
+                self.dump.write_text(text)
         graph, tz = self.graph, self.graph.timezone
         window, rooms = self.offline.stage1(self.question, graph, self.now)
         if name == "stage1":
@@ -108,12 +114,14 @@ def main() -> None:
     parser.add_argument("--dataset", type=Path, required=True, help="egg sim output (questions)")
     parser.add_argument("--graph", type=Path, help="the dataset's built graph (else built)")
     parser.add_argument("--limit", type=int, default=None, help="ask only the first N questions")
+    parser.add_argument("--dump", type=Path, help="write the last prompt over 4,000 tokens here")
     args = parser.parse_args()
     began = time.perf_counter()
     graph = load(args.graph) if args.graph else build_graph(args.dataset, progress=False).graph
     loaded = time.perf_counter() - began
     records = load_qa(args.dataset / "questions.jsonl")[: args.limit]
     model = CarefulModel(graph)
+    model.dump = args.dump
     with FakeChatServer([model] * (3 * len(records))) as server:
         client = LLMClient(LLMConfig(model="fake-model", base_url=server.base_url, retries=0))
         planner, answerer = LLMPlanner(client), LLMAnswerer(client)
@@ -143,6 +151,8 @@ def main() -> None:
                 f"| {phase} | {len(counts)} | {statistics.mean(counts):,.0f} | {max(counts):,} | "
                 f"{within}/{len(counts)} |"
             )
+    for phase, tokens, question in model.over:
+        print(f"over 4,000: {phase} {tokens:,} tokens: {question}")
     print(f"\ncommand: .venv/bin/python {' '.join(sys.argv)}")
 
 

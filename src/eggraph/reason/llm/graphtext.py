@@ -58,6 +58,12 @@ LIST_SAMPLES = 400
 written one by one; beyond them ``levelled_text`` gives each object's latest ones only."""
 
 
+LATEST_OBJECTS = 10
+"""The objects whose latest position, room and support a levelled answer prompt gives."""
+ANSWER_ACTIVITIES = 20
+"""The activities a levelled answer prompt lists (G_Q's, most frequent first)."""
+
+
 def needs_levels(view: View, list_events: int) -> bool:
     """Return whether ``view`` is too large to write whole: more than ``list_events`` events,
     or its objects' histories more than ``LIST_SAMPLES`` entries (a year of a mug's moves)."""
@@ -94,12 +100,16 @@ def levelled_text(view: View, list_events: int) -> str:
     if rooms:
         lines.append("ROOMS: id name")
         lines += [f"{r.id} {token(r.name)}" for r in rooms]
-    totals, _ = aggregate_lines(view, drilled.totals)
+    totals, _ = aggregate_lines(view, drilled.totals, max_activities=ANSWER_ACTIVITIES)
     lines += totals
-    objects = view.objects()
+    # the objects G_Q is most about (F^H brings in every object that shared an event with them)
+    objects = sorted(
+        view.objects(), key=lambda o: (-getattr(drilled.totals.objects.get(o.id), "count", 0), o.id)
+    )[:LATEST_OBJECTS]
     if objects:
         lines.append(
-            "LATEST: object id; at time x y z; in room since; on|in holder since; ever in rooms"
+            "LATEST (the most involved objects): object id; at time x y z; in room since; "
+            "on|in holder since; ever in room ids"
         )
     for obj in objects:
         parts = [str(obj.id)]
@@ -117,9 +127,9 @@ def levelled_text(view: View, list_events: int) -> str:
             e = held[-1]
             holder = token(graph.objects[e.parent].name)
             parts.append(f"{e.relation} {e.parent} {holder} since {format_wall(e.start, tz)}")
-        ever = sorted({graph.rooms[e.parent].name for e in in_rooms})
+        ever = sorted({e.parent for e in in_rooms})
         if ever:
-            parts.append("ever in " + " ".join(token(name) for name in ever))
+            parts.append("ever in " + " ".join(map(str, ever)))
         lines.append("; ".join(parts))
     more, _ = level_lines(view, levels) if view.events else ([], ())
     lines += more

@@ -152,8 +152,8 @@ episodes, and the events a question most needs (``eggraph.prune.drill_down``).""
 MAX_ACTIVITIES = 30
 MAX_OBJECTS = 60
 TOP_OBJECTS = 4
-LATEST_PERIODS = 4
-LATEST_EPISODES = 4
+LATEST_PERIODS = 3
+LATEST_EPISODES = 3
 
 
 @dataclass(frozen=True)

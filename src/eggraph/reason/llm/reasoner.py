@@ -189,8 +189,8 @@ def resolve_names(names: list[str], graph: EventGroundingGraph) -> tuple[list[st
     return kept, rejected
 
 
-ANSWER_EVENTS = 24
-"""The events a levelled answer prompt lists in full (with roles, ~45 tokens each)."""
+ANSWER_EVENTS = 14
+"""The events a levelled answer prompt lists in full (with roles, ~60 tokens each)."""
 
 
 class LLMAnswerer:
