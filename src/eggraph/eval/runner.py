@@ -29,8 +29,7 @@ from eggraph.eval.qa import QARecord, modality_counts
 from eggraph.eval.report import classify_failure, evidence_nodes, view_holds
 from eggraph.eval.strategies import STRATEGIES, Strategy, get_strategy
 from eggraph.eval.tokens import compression, count_tokens, json_text
-from eggraph.formats.compact import view_to_compact
-from eggraph.formats.reference import is_reference, view_to_reference_dict
+from eggraph.formats.reference import view_to_reference_dict
 from eggraph.graph import EventGroundingGraph
 from eggraph.reason.base import Modality
 from eggraph.reason.registry import Reasoner
@@ -203,7 +202,8 @@ def _ask(
         judge=judge,
         timezone=graph.timezone,
     )
-    context = json_text(shown.context)
+    size = shown.measured()
+    asked = count_tokens(record.question)
     return QuestionResult(
         strategy=strategy.name,
         reasoner=reasoner.name,
@@ -227,12 +227,10 @@ def _ask(
         else classify_failure(needed, shown.view, parsed=scored.parsed),
         needed=tuple(sorted(needed)),
         missing=tuple(sorted(n for n in needed if not view_holds(shown.view, n))),
-        context_chars=len(context),
-        compression=compression(len(context), full_chars),
-        tokens=count_tokens(record.question) + count_tokens(context),
-        compact_tokens=count_tokens(record.question) + count_tokens(view_to_compact(shown.view))
-        if is_reference(shown.context)
-        else None,
+        context_chars=size.chars,
+        compression=compression(size.chars, full_chars),
+        tokens=asked + size.tokens,
+        compact_tokens=asked + size.compact_tokens if size.compact_tokens is not None else None,
         latency_s=latency,
         usage=dict(answer.usage),
     )

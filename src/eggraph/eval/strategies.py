@@ -30,7 +30,9 @@ from typing import Any, Protocol
 
 from eggraph.errors import EggError
 from eggraph.eval.captions import CaptionAnswerer, CaptionMemory
-from eggraph.formats.reference import view_to_reference_dict
+from eggraph.eval.tokens import count_tokens, json_text
+from eggraph.formats.compact import view_to_compact
+from eggraph.formats.reference import is_reference, view_to_reference_dict
 from eggraph.graph import EventGroundingGraph, View
 from eggraph.prune import Planner, StagedResult, plan_and_prune
 from eggraph.reason.base import Answerer, Modality
@@ -113,6 +115,23 @@ class _Restricted:
 
 
 @dataclass(frozen=True)
+class ContextSize:
+    """The size of what a strategy shows: characters and o200k_base tokens of its JSON, and the
+    tokens of the compact prompt text of its view (None when the context is not a graph)."""
+
+    chars: int
+    tokens: int
+    compact_tokens: int | None
+
+    @classmethod
+    def of(cls, context: dict[str, Any], view: View) -> ContextSize:
+        """Measure ``context`` (the JSON shown) and ``view``'s compact text."""
+        text = json_text(context)
+        compact = count_tokens(view_to_compact(view)) if is_reference(context) else None
+        return cls(len(text), count_tokens(text), compact)
+
+
+@dataclass(frozen=True)
 class Retrieval:
     """What a strategy shows the reasoner for one question.
 
@@ -121,12 +140,38 @@ class Retrieval:
         context: the JSON-ready text form of it that a prompt carries (sizes and tokens).
         answerer: the strategy's own answerer, or None for the reasoner's.
         staged: the staged-pruning record (selection, stage views) when the strategy prunes.
+        size: the context's size when the strategy knows it already (a context that is the
+            same for every question is measured once per graph); None: measure it.
     """
 
     view: View
     context: dict[str, Any]
     answerer: Answerer | None = None
     staged: StagedResult | None = None
+    size: ContextSize | None = None
+
+    def measured(self) -> ContextSize:
+        """Return ``size``, measuring the context if the strategy did not."""
+        return self.size if self.size is not None else ContextSize.of(self.context, self.view)
+
+
+@dataclass
+class _Shown:
+    """The ``Retrieval`` of a view that no question changes (G, or a restricted copy's view),
+    made once per graph: its reference JSON over 10^5 events takes seconds to write and
+    tokenize, and ``egg eval`` asks it 100 questions."""
+
+    _made: tuple[EventGroundingGraph, Retrieval] | None = field(
+        default=None, repr=False, compare=False
+    )
+
+    def of(self, graph: EventGroundingGraph, view: Callable[[], View]) -> Retrieval:
+        """Return the retrieval of ``view()`` for ``graph``, made on first use."""
+        if self._made is None or self._made[0] is not graph:
+            shown = view()
+            context = view_to_reference_dict(shown)
+            self._made = (graph, Retrieval(shown, context, size=ContextSize.of(context, shown)))
+        return self._made[1]
 
 
 class Strategy(Protocol):
@@ -141,10 +186,6 @@ class Strategy(Protocol):
     ) -> Retrieval:
         """Return what the reasoner is shown for ``question`` asked at ``now`` (ns)."""
         ...
-
-
-def _shown(view: View) -> Retrieval:
-    return Retrieval(view, view_to_reference_dict(view))
 
 
 @dataclass
@@ -173,12 +214,13 @@ class FullGraph:
 
     name: str = "egg-full"
     skips: frozenset[Modality] = frozenset()
+    _shown: _Shown = field(default_factory=_Shown, repr=False)
 
     def retrieve(
         self, graph: EventGroundingGraph, question: str, planner: Planner, now: int
     ) -> Retrieval:
-        """Return G itself."""
-        return _shown(graph.view())
+        """Return G itself (its JSON and size made once per graph)."""
+        return self._shown.of(graph, graph.view)
 
 
 @dataclass
@@ -188,12 +230,13 @@ class SpatialOnly:
     name: str = "spatial-only"
     skips: frozenset[Modality] = frozenset()
     _memory: _Restricted = field(default_factory=lambda: _Restricted(events=False), repr=False)
+    _shown: _Shown = field(default_factory=_Shown, repr=False)
 
     def retrieve(
         self, graph: EventGroundingGraph, question: str, planner: Planner, now: int
     ) -> Retrieval:
         """Return every spatial node of G and no event."""
-        return _shown(self._memory.of(graph).view())
+        return self._shown.of(graph, lambda: self._memory.of(graph).view())
 
 
 @dataclass
@@ -203,13 +246,18 @@ class EventOnly:
     name: str = "event-only"
     skips: frozenset[Modality] = frozenset()
     _memory: _Restricted = field(default_factory=lambda: _Restricted(objects=False), repr=False)
+    _shown: _Shown = field(default_factory=_Shown, repr=False)
 
     def retrieve(
         self, graph: EventGroundingGraph, question: str, planner: Planner, now: int
     ) -> Retrieval:
         """Return every event of G and no spatial node."""
-        memory = self._memory.of(graph)
-        return _shown(View(memory, frozenset(), memory.view().events))
+
+        def events_only() -> View:
+            memory = self._memory.of(graph)
+            return View(memory, frozenset(), memory.view().events)
+
+        return self._shown.of(graph, events_only)
 
 
 @dataclass

@@ -548,7 +548,7 @@ def activity_phrase(caption: str) -> str:
             prepositions += 1
             if prepositions == 2:
                 break
-        if i == 0 or (kept and kept[-1] == "and" and bare.endswith("s")):
+        if i == 0 or (kept and kept[-1] in ("and", "then") and bare.endswith("s")):
             lemma = getLemma(bare, upos="VERB")
             past = getInflection(lemma[0], tag="VBD") if lemma and lemma[0] != bare else ()
             bare = past[0] if past else bare

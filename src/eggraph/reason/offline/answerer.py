@@ -40,6 +40,7 @@ from eggraph.reason.offline.selection import (
     role_objects,
     room_is_predicate,
 )
+from eggraph.reason.offline.summaries import period_summary
 
 
 @dataclass
@@ -82,6 +83,9 @@ class OfflineAnswerer:
         if analysis.vacuous:
             return Answer.unknown(modality, "the question names nothing the graph could answer")
         program = compile_program(analysis, graph.timezone)
+        summary = period_summary(program, view, modality)  # "what did I do yesterday?"
+        if summary is not None:
+            return summary
         solver = _Solver(analysis, program, view, index, now, modality)
         try:
             result = solver.solve()
