@@ -27,9 +27,8 @@ from eggraph.errors import EggError
 from eggraph.eval.metrics import Judge, LexicalJudge, score_answer
 from eggraph.eval.qa import QARecord, modality_counts
 from eggraph.eval.report import classify_failure, evidence_nodes, view_holds
-from eggraph.eval.strategies import STRATEGIES, Strategy, get_strategy
-from eggraph.eval.tokens import compression, count_tokens, json_text
-from eggraph.formats.reference import view_to_reference_dict
+from eggraph.eval.strategies import STRATEGIES, Strategy, get_strategy, whole_graph_json
+from eggraph.eval.tokens import compression, count_tokens
 from eggraph.graph import EventGroundingGraph
 from eggraph.reason.base import Modality
 from eggraph.reason.registry import Reasoner
@@ -131,7 +130,7 @@ def evaluate(
         raise EggError(f"a strategy is named twice in {names}", field="--strategy")
     text_judge = judge or LexicalJudge()
     default_now = now if now is not None else (graph.last_observation() or 0)
-    full_chars = len(json_text(view_to_reference_dict(graph.view())))
+    full_chars = len(whole_graph_json(graph)[1])
     needed_of = [evidence_nodes(r.facts, graph, activity_spans) for r in records]
     asked_at = [_when(r, graph, default_now) for r in records]
     rows: list[QuestionResult] = []

@@ -27,6 +27,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any, Protocol
+from weakref import WeakKeyDictionary
 
 from eggraph.errors import EggError
 from eggraph.eval.captions import CaptionAnswerer, CaptionMemory
@@ -155,6 +156,22 @@ class Retrieval:
         return self.size if self.size is not None else ContextSize.of(self.context, self.view)
 
 
+_WHOLE: WeakKeyDictionary[EventGroundingGraph, tuple[dict[str, Any], str]] = WeakKeyDictionary()
+
+
+def whole_graph_json(graph: EventGroundingGraph) -> tuple[dict[str, Any], str]:
+    """Return the reference JSON of all of ``graph`` and its text, made once per graph.
+
+    Every strategy's compression is measured against its length and ``egg-full`` shows it; at
+    a year of events it is 120 MB, which takes minutes to write on a loaded 2-core machine.
+    """
+    found = _WHOLE.get(graph)
+    if found is None:
+        context = view_to_reference_dict(graph.view())
+        found = _WHOLE[graph] = (context, json_text(context))
+    return found
+
+
 @dataclass
 class _Shown:
     """The ``Retrieval`` of a view that no question changes (G, or a restricted copy's view),
@@ -214,13 +231,20 @@ class FullGraph:
 
     name: str = "egg-full"
     skips: frozenset[Modality] = frozenset()
-    _shown: _Shown = field(default_factory=_Shown, repr=False)
+    _made: tuple[EventGroundingGraph, Retrieval] | None = field(
+        default=None, repr=False, compare=False
+    )
 
     def retrieve(
         self, graph: EventGroundingGraph, question: str, planner: Planner, now: int
     ) -> Retrieval:
         """Return G itself (its JSON and size made once per graph)."""
-        return self._shown.of(graph, graph.view)
+        if self._made is None or self._made[0] is not graph:
+            context, text = whole_graph_json(graph)
+            view = graph.view()
+            size = ContextSize(len(text), count_tokens(text), count_tokens(view_to_compact(view)))
+            self._made = (graph, Retrieval(view, context, size=size))
+        return self._made[1]
 
 
 @dataclass

@@ -35,7 +35,7 @@ import json
 import re
 from collections.abc import Iterable, Sequence
 
-from eggraph.clock import NS_PER_S, to_datetime
+from eggraph.clock import NS_PER_S, to_datetime, wall_formatter
 from eggraph.graph import EventGroundingGraph, ObjectNode, View
 from eggraph.graph.model import ObservationPose, Pose, SpatialEdge
 
@@ -71,18 +71,19 @@ class _Days:
 
     def __init__(self, timezone: str) -> None:
         self.timezone = timezone
+        self._wall = wall_formatter(timezone)
 
     def day(self, t: int) -> str:
-        return to_datetime(t, self.timezone).strftime("%Y-%m-%d")
+        return self._wall(t)[:10]
 
     def header(self, t: int) -> str:
         return to_datetime(t, self.timezone).strftime("%Y-%m-%d %A")
 
     def clock(self, t: int) -> str:
-        return to_datetime(t, self.timezone).strftime("%H:%M:%S")
+        return self._wall(t)[11:]
 
     def full(self, t: int) -> str:
-        return to_datetime(t, self.timezone).strftime("%Y-%m-%d %H:%M:%S")
+        return self._wall(t)
 
     def grouped(self, samples: Iterable[tuple[int, str]]) -> str:
         """Return ``day: t value, t value; day: ...`` for time-sorted (t, value) samples."""

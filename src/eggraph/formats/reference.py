@@ -33,7 +33,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
-from eggraph.clock import format_wall, parse_wall
+from eggraph.clock import parse_wall, wall_formatter
 from eggraph.errors import EggError, FormatError
 from eggraph.formats.levels import levels_to_dict
 from eggraph.graph import EventGroundingGraph, ObservationPose, Pose, View
@@ -51,7 +51,8 @@ def view_to_reference_dict(view: View, *, histories: bool = True) -> dict[str, A
     its ``location`` string). ``histories=False`` drops position and odometry histories, as the
     reference's evaluation does to save tokens.
     """
-    graph, tz = view.graph, view.graph.timezone
+    graph = view.graph
+    wall = wall_formatter(graph.timezone)
     objects: dict[str, Any] = {}
     for obj in view.objects():
         attrs: dict[str, Any] = {
@@ -61,7 +62,7 @@ def view_to_reference_dict(view: View, *, histories: bool = True) -> dict[str, A
         }
         if histories:
             attrs["timestamped_position"] = {
-                format_wall(p.t, tz): [round(v, 3) for v in p.position] for p in obj.positions
+                wall(p.t): [round(v, 3) for v in p.position] for p in obj.positions
             }
         attrs["caption"] = obj.caption
         objects[str(obj.id)] = {"attributes": attrs}
@@ -73,13 +74,13 @@ def view_to_reference_dict(view: View, *, histories: bool = True) -> dict[str, A
     for ev in view.event_nodes():
         record: dict[str, Any] = {
             "event_description": ev.summary,
-            "start": format_wall(ev.start, tz),
-            "end": format_wall(ev.end, tz),
+            "start": wall(ev.start),
+            "end": wall(ev.end),
             "involved_object_ids": involved.get(ev.id, []),
         }
         if histories:
             record["timestamped_observation_odom"] = {
-                format_wall(p.t, tz): {
+                wall(p.t): {
                     "base_odom": _odom(p.base if p.base is not None else p.camera),
                     "camera_odom": _odom(p.camera),
                 }
@@ -106,8 +107,8 @@ def view_to_reference_dict(view: View, *, histories: bool = True) -> dict[str, A
             "parent": e.parent,
             "child": e.child,
             "relation": e.relation,
-            "start": format_wall(e.start, tz),
-            "end": format_wall(e.end, tz) if e.end is not None else None,
+            "start": wall(e.start),
+            "end": wall(e.end) if e.end is not None else None,
         }
         for e in view.spatial_edge_list()
         if e.parent in graph.objects
