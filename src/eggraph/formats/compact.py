@@ -33,6 +33,7 @@ from __future__ import annotations
 
 import json
 import re
+from bisect import bisect_right
 from collections.abc import Iterable, Sequence
 
 from eggraph.clock import NS_PER_S, to_datetime, wall_formatter
@@ -111,12 +112,21 @@ def _membership(edges: Sequence[SpatialEdge], obj: int, view: View, days: _Days)
         for e in graph.events_of(obj)
         if e in view.events
     )
+    # a year's object has 10^4 edges and events: find "the next shown event elsewhere" by
+    # bisecting to the first later event and jumping over its run of events in one room
+    times = [t for t, _ in shown]
+    run_end = list(range(len(shown)))
+    for i in range(len(shown) - 2, -1, -1):
+        if shown[i + 1][1] == shown[i][1]:
+            run_end[i] = run_end[i + 1]
+    at_event = set(shown)
     written: list[SpatialEdge] = []
     for edge in sorted(edges, key=lambda e: (e.start, e.id)):
-        next_elsewhere = next(
-            (t for t, room in shown if t > edge.start and room != edge.parent), None
-        )
-        if (edge.start, edge.parent) not in shown or edge.end != next_elsewhere:
+        j = bisect_right(times, edge.start)
+        if j < len(shown) and shown[j][1] == edge.parent:
+            j = run_end[j] + 1
+        next_elsewhere = shown[j][0] if j < len(shown) else None
+        if (edge.start, edge.parent) not in at_event or edge.end != next_elsewhere:
             written.append(edge)
     if not written:
         return None

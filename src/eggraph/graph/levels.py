@@ -1,9 +1,10 @@
 """Levels above the events: event links, episodes, and day and part-of-day periods.
 
-The paper names its limitation (§VII): EGG has no links between events and no levels above
-them, so a long lifetime can be neither summarized nor reasoned over cheaply — a year is 10^5
-events, and a question about it ("which mug did I use most often?") either lists them all or
-misses most. This module derives three levels from the events, in the graph layer, so that
+The paper names the limitation (§VII): "the lack of connectivity between the recorded events",
+so that the agent "has to infer from scattered events and form implicit links based on the
+timestamps", and suggests "a hierarchical structure in the time domain, such as having summaries
+of multiple events". Over a year (10^5 events) a question like "which mug did I use most
+often?" otherwise either lists every event or misses most. This module derives three levels from the events, in the graph layer, so that
 pruning (``eggraph.prune.levels``) and both reasoners can start from them and drill down:
 
 - **event links**: the previous and next event of the same object (``Levels.next_event``,
@@ -31,9 +32,9 @@ event-add path (``EventGroundingGraph.event_hooks``) that queues each new event;
 folds the queue — O(k) per event for its k edges (episode and part-of-day aggregates; a day's
 aggregate is its parts' merged on read). An event that arrives out of start order costs an
 O(log n) bisect and re-folds the episodes from the one it lands in (a suffix; aggregates only
-add, so they need no re-fold). An
-event is folded at the first read after it was added, so its edges are in place by then (the
-builder, the store and the readers add an event's edges right after it). Deriving from scratch
+add, so they need no re-fold). An event is folded at the first read after it was added, so its
+edges are in place by then (the builder, the store and the readers add an event's edges right
+after it). Deriving from scratch
 and folding one event at a time give the same levels (tested).
 """
 

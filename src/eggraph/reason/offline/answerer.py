@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import math
 import re
+from bisect import bisect_left, bisect_right
 from collections import Counter
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field, replace
@@ -410,9 +411,12 @@ class _Solver:
         fence = {e.id for e in anchors} if self.a.main.concepts else set()
         kept: list[EventNode] = []
         unmet: list[EventNode] = []
+        # bisected, not scanned per occasion: a year has thousands of occasions and events
+        ordered = sorted((e for e in events if e.id not in fence), key=lambda e: e.start)
+        starts = [e.start for e in ordered]
         for i, anchor in enumerate(occasions):
             until = occasions[i + 1].start if i + 1 < len(occasions) else self.now
-            after = [e for e in events if e.id not in fence and anchor.start <= e.start <= until]
+            after = ordered[bisect_left(starts, anchor.start) : bisect_right(starts, until)]
             if after:
                 kept.extend(after)
             else:
