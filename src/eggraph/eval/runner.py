@@ -27,10 +27,8 @@ from eggraph.errors import EggError
 from eggraph.eval.metrics import Judge, LexicalJudge, score_answer
 from eggraph.eval.qa import QARecord, modality_counts
 from eggraph.eval.report import classify_failure, evidence_nodes, view_holds
-from eggraph.eval.strategies import STRATEGIES, Strategy, get_strategy
-from eggraph.eval.tokens import compression, count_tokens, json_text
-from eggraph.formats.compact import view_to_compact
-from eggraph.formats.reference import is_reference, view_to_reference_dict
+from eggraph.eval.strategies import STRATEGIES, Strategy, get_strategy, whole_graph_json
+from eggraph.eval.tokens import compression, count_tokens
 from eggraph.graph import EventGroundingGraph
 from eggraph.reason.base import Modality
 from eggraph.reason.registry import Reasoner
@@ -132,7 +130,7 @@ def evaluate(
         raise EggError(f"a strategy is named twice in {names}", field="--strategy")
     text_judge = judge or LexicalJudge()
     default_now = now if now is not None else (graph.last_observation() or 0)
-    full_chars = len(json_text(view_to_reference_dict(graph.view())))
+    full_chars = len(whole_graph_json(graph)[1])
     needed_of = [evidence_nodes(r.facts, graph, activity_spans) for r in records]
     asked_at = [_when(r, graph, default_now) for r in records]
     rows: list[QuestionResult] = []
@@ -203,7 +201,8 @@ def _ask(
         judge=judge,
         timezone=graph.timezone,
     )
-    context = json_text(shown.context)
+    size = shown.measured()
+    asked = count_tokens(record.question)
     return QuestionResult(
         strategy=strategy.name,
         reasoner=reasoner.name,
@@ -227,12 +226,10 @@ def _ask(
         else classify_failure(needed, shown.view, parsed=scored.parsed),
         needed=tuple(sorted(needed)),
         missing=tuple(sorted(n for n in needed if not view_holds(shown.view, n))),
-        context_chars=len(context),
-        compression=compression(len(context), full_chars),
-        tokens=count_tokens(record.question) + count_tokens(context),
-        compact_tokens=count_tokens(record.question) + count_tokens(view_to_compact(shown.view))
-        if is_reference(shown.context)
-        else None,
+        context_chars=size.chars,
+        compression=compression(size.chars, full_chars),
+        tokens=asked + size.tokens,
+        compact_tokens=asked + size.compact_tokens if size.compact_tokens is not None else None,
         latency_s=latency,
         usage=dict(answer.usage),
     )

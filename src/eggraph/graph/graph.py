@@ -149,6 +149,9 @@ class EventGroundingGraph:
         self._open_slots: dict[int, tuple[int, int]] = {}
         self._next_node_id = 0
         self._next_edge_id = 0
+        self.event_hooks: list[Callable[[EventNode], None]] = []
+        """Called with each event as it is added (``add_event``, ``add_records``), before its
+        edges: derived levels (``eggraph.graph.levels``) queue it here and fold it on read."""
 
     # -- ids -------------------------------------------------------------------------------
 
@@ -265,6 +268,8 @@ class EventGroundingGraph:
         for edge in edges:
             by_node.setdefault(edge.node, []).append(edge)
         self.event_edges._added(edges)
+        for hook in self.event_hooks:
+            hook(event)
         return event
 
     def add_records(
@@ -385,6 +390,9 @@ class EventGroundingGraph:
             event = self.events[event_id]
             event._edges = (*event._edges, *linked)
         self.event_edges._added(event_edges)
+        for hook in self.event_hooks:
+            for event in events:
+                hook(event)
 
     def _index_events(self, events: Sequence[EventNode]) -> None:
         """Put new events into the start-time index, in place: O(k log n) for k of n events.

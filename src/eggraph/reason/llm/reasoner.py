@@ -20,14 +20,16 @@ import logging
 from eggraph.clock import format_wall, parse_wall
 from eggraph.errors import EggError, ReasonerError
 from eggraph.graph import EventGroundingGraph, View
-from eggraph.prune import Planner, TimeWindow
+from eggraph.prune import Planner, TimeWindow, activity_prune, episode_prune
 from eggraph.reason.base import Answer, Answerer, Modality, unknown_value
 from eggraph.reason.llm.client import LLMClient, Usage
-from eggraph.reason.llm.graphtext import graph_text
+from eggraph.reason.llm.graphtext import graph_text, levelled_text, needs_levels
 from eggraph.reason.llm.prompts import (
+    LIST_EVENTS,
     answer_messages,
     candidate_lines,
     stage1_messages,
+    stage1_totals,
     stage2_messages,
 )
 from eggraph.reason.llm.schemas import ANSWER_MODELS, AnswerReply, Stage1Reply, Stage2Reply
@@ -70,20 +72,23 @@ class LLMPlanner:
     Args:
         client: the model endpoint.
         fallback: the planner used for a stage the model fails (None: raise the error).
-        max_events: the most events listed to stage 2 (the latest are kept), bounding the prompt.
+        list_events: the most events stage 2 lists one by one; a larger G^(1) is shown as its
+            levels — activities with counts and time spent, the latest days and episodes with
+            summaries — whose selection selects all their events, so none is left out.
 
     Attributes:
         notes: the model's reasoning for the last question's stages, for ``--explain``.
     """
 
     def __init__(
-        self, client: LLMClient, *, fallback: Planner | None = None, max_events: int = 2000
+        self, client: LLMClient, *, fallback: Planner | None = None, list_events: int = LIST_EVENTS
     ) -> None:
         self.client = client
         self.fallback = fallback
-        self.max_events = max_events
+        self.list_events = list_events
         self.notes: list[str] = []
         self._narrowed = ("", "")  # (question, what stage 1 chose for it), for stage 2's prompt
+        self._stage1: tuple[str, TimeWindow | None, frozenset[int] | None] = ("", None, None)
 
     def stage1(
         self, question: str, graph: EventGroundingGraph, now: int
@@ -108,6 +113,7 @@ class LLMPlanner:
         names = sorted(graph.rooms[r].name for r in rooms) if rooms is not None else []
         chosen = f"{_window_text(window, graph.timezone)}; {', '.join(names) or 'all rooms'}"
         self._narrowed = (question, chosen)
+        self._stage1 = (question, window, rooms)
         return window, rooms
 
     @staticmethod
@@ -130,16 +136,15 @@ class LLMPlanner:
         """Return (O_Q, E_Q) among ``view``'s (G^(1)'s) objects and events (§V-B, stage 2)."""
         if not view.object_ids and not view.events:
             return frozenset(), frozenset()
-        candidates, dropped = candidate_lines(view, max_events=self.max_events)
-        if dropped:
-            log.warning(
-                "stage 2 lists the latest %d events; %d earlier ones left out",
-                self.max_events,
-                dropped,
-            )
+        asked, window, rooms = self._stage1
+        totals = None
+        if asked == question and rooms is None and len(view.events) > self.list_events:
+            # G^(1) = F^T(G, T_Q): its counts are the periods' (no event is walked)
+            totals = stage1_totals(graph, window)
+        candidates = candidate_lines(view, list_events=self.list_events, totals=totals)
         asked, chosen = self._narrowed
         narrowed = chosen if asked == question else "the time and rooms chosen for the question"
-        messages = stage2_messages(question, graph, candidates, narrowed, now)
+        messages = stage2_messages(question, graph, candidates.text, narrowed, now)
         try:
             reply = ask_structured(self.client, messages, Stage2Reply, name="stage2").value
         except ReasonerError as err:
@@ -149,8 +154,17 @@ class LLMPlanner:
             return self.fallback.stage2(question, graph, view, now)
         self.notes.append(reply.reasoning)
         objects = frozenset(o for o in reply.objects if o in view.object_ids)
-        events = frozenset(e for e in reply.events if e in view.events)
-        return objects, events
+        events = {e for e in reply.events if e in view.events}
+        # activities are numbered by position (a3), episodes by id (e12); others are dropped
+        listed = candidates.activities
+        activities = {listed[i] for i in reply.activities if 0 <= i < len(listed)}
+        if activities:
+            events |= activity_prune(view, activities).events
+        by_id = {e.id: e for e in candidates.episodes}
+        episodes = [by_id[i] for i in sorted(set(reply.episodes)) if i in by_id]
+        if episodes:
+            events |= episode_prune(view, episodes).events
+        return objects, frozenset(events)
 
 
 def resolve_names(names: list[str], graph: EventGroundingGraph) -> tuple[list[str], list[str]]:
@@ -175,6 +189,10 @@ def resolve_names(names: list[str], graph: EventGroundingGraph) -> tuple[list[st
     return kept, rejected
 
 
+ANSWER_EVENTS = 14
+"""The events a levelled answer prompt lists in full (with roles, ~60 tokens each)."""
+
+
 class LLMAnswerer:
     """An ``Answerer`` that asks the model over the serialized G_Q (§V-B, phase 3).
 
@@ -183,6 +201,9 @@ class LLMAnswerer:
         fallback: the answerer used when the model fails (None: raise the error).
         graph_format: ``compact`` (default) or ``reference`` (the paper's JSON, for ablations).
         histories: include position and observation-pose histories in the graph text.
+        list_events: the most events of G_Q written whole; a larger G_Q (or one with long
+            histories) is written as its levels and ``ANSWER_EVENTS`` events
+            (``levelled_text``), whatever the format.
 
     ``Answer.usage`` holds the client's usage since the previous answer: with a planner on the
     same client, the question's stage-1, stage-2 and answer calls.
@@ -195,17 +216,22 @@ class LLMAnswerer:
         fallback: Answerer | None = None,
         graph_format: str = "compact",
         histories: bool = True,
+        list_events: int = LIST_EVENTS,
     ) -> None:
         self.client = client
         self.fallback = fallback
         self.graph_format = graph_format
         self.histories = histories
+        self.list_events = list_events
         self.meter = UsageMeter(client)
 
     def answer(self, question: str, modality: Modality, view: View, now: int) -> Answer:
         """Return the model's answer to ``question`` in ``modality`` over ``view``."""
         graph = view.graph
-        text = graph_text(view, self.graph_format, histories=self.histories)
+        if needs_levels(view, self.list_events):
+            text = levelled_text(view, ANSWER_EVENTS)
+        else:
+            text = graph_text(view, self.graph_format, histories=self.histories)
         messages = answer_messages(question, modality, graph, text, now)
         model = ANSWER_MODELS[modality]
         try:
