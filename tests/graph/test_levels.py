@@ -15,18 +15,14 @@ from eggraph.clock import NS_PER_S, to_datetime
 from eggraph.errors import GraphError
 from eggraph.graph import EventGroundingGraph, Levels, levels_of
 from eggraph.graph.levels import PARTS, activity_key, activity_phrase, compose_summary
-from eggraph.ingest.builder import build_graph
 from eggraph.prune import TimeWindow, time_prune
-
-sim = pytest.importorskip("eggraph.sim")
+from tests.sim_days import simulated_days
 
 
 @pytest.fixture(scope="module")
 def week(tmp_path_factory: pytest.TempPathFactory) -> EventGroundingGraph:
-    """Seven simulated days (seed 5), built from the simulator's records."""
-    root = tmp_path_factory.mktemp("sim") / "week"
-    sim.simulate(root, seed=5, days=7, render=False, progress=False, questions=0)
-    return build_graph(root, progress=False).graph
+    """Seven simulated days (seed 5)."""
+    return simulated_days(tmp_path_factory.mktemp("sim") / "week", seed=5, days=7)
 
 
 def _copy_events(source: EventGroundingGraph, order: list[int]) -> EventGroundingGraph:

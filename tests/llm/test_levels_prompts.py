@@ -7,7 +7,6 @@ import re
 import pytest
 
 from eggraph.graph import EventGroundingGraph, levels_of
-from eggraph.ingest.builder import build_graph
 from eggraph.prune import TimeWindow, activity_prune, stage1_prune
 from eggraph.reason.base import Modality
 from eggraph.reason.llm.client import LLMClient
@@ -16,16 +15,13 @@ from eggraph.reason.llm.prompts import candidate_lines, stage1_totals
 from eggraph.reason.llm.reasoner import LLMAnswerer, LLMPlanner
 from eggraph.reason.memory import Memory
 from tests.llm.fake_server import FakeChatServer, by_schema
-
-sim = pytest.importorskip("eggraph.sim")
+from tests.sim_days import simulated_days
 
 
 @pytest.fixture(scope="module")
 def week(tmp_path_factory: pytest.TempPathFactory) -> EventGroundingGraph:
-    """Seven simulated days (seed 5), built from the simulator's records."""
-    root = tmp_path_factory.mktemp("sim") / "week"
-    sim.simulate(root, seed=5, days=7, render=False, progress=False, questions=0)
-    return build_graph(root, progress=False).graph
+    """Seven simulated days (seed 5)."""
+    return simulated_days(tmp_path_factory.mktemp("sim") / "week", seed=5, days=7)
 
 
 def _client(server: FakeChatServer) -> LLMClient:

@@ -6,7 +6,6 @@ import pytest
 
 from eggraph.graph import EventGroundingGraph, levels_of
 from eggraph.graph.levels import activity_key
-from eggraph.ingest.builder import build_graph
 from eggraph.prune import (
     TimeWindow,
     activity_prune,
@@ -16,16 +15,13 @@ from eggraph.prune import (
     period_prune,
     time_prune,
 )
-
-sim = pytest.importorskip("eggraph.sim")
+from tests.sim_days import simulated_days
 
 
 @pytest.fixture(scope="module")
 def week(tmp_path_factory: pytest.TempPathFactory) -> EventGroundingGraph:
-    """Seven simulated days (seed 7), built from the simulator's records."""
-    root = tmp_path_factory.mktemp("sim") / "week"
-    sim.simulate(root, seed=7, days=7, render=False, progress=False, questions=0)
-    return build_graph(root, progress=False).graph
+    """Seven simulated days (seed 7)."""
+    return simulated_days(tmp_path_factory.mktemp("sim") / "week", seed=7, days=7)
 
 
 def test_period_pruning_keeps_the_events_starting_in_the_chosen_parts_of_days(

@@ -18,56 +18,42 @@ from rapidfuzz import process
 from rapidfuzz.distance import Levenshtein
 
 from eggraph.reason.offline.lexicon import STOPWORDS
+from eggraph.reason.offline.timeparse import CALENDAR_WORDS
 from eggraph.reason.offline.wordnet import WordNet
 
 _WORD = re.compile(r"\b[a-z]{4,}\b")
-_TIME_WORDS = (
-    "yesterday",
-    "today",
-    "tonight",
-    "tomorrow",
-    "morning",
-    "afternoon",
-    "evening",
-    "night",
-    "midnight",
-    "noon",
-    "weekend",
-    "week",
-    "hour",
-    "minute",
-    "second",
-    "ago",
-    "monday",
-    "tuesday",
-    "wednesday",
-    "thursday",
-    "friday",
-    "saturday",
-    "sunday",
-    "january",
-    "february",
-    "march",
-    "april",
-    "june",
-    "july",
-    "august",
-    "september",
-    "october",
-    "november",
-    "december",
-    "total",
-    "first",
-    "last",
-    "third",
-    "often",
-    "times",
-    "where",
-    "which",
-    "when",
-    "what",
-    "long",
+_TIME_WORDS = CALENDAR_WORDS | frozenset(
+    [
+        "yesterday",
+        "today",
+        "tonight",
+        "tomorrow",
+        "morning",
+        "afternoon",
+        "evening",
+        "night",
+        "midnight",
+        "noon",
+        "weekend",
+        "week",
+        "hour",
+        "minute",
+        "second",
+        "ago",
+        "total",
+        "first",
+        "last",
+        "third",
+        "often",
+        "times",
+        "where",
+        "which",
+        "when",
+        "what",
+        "long",
+    ]
 )
+"""Words of the question's own frame, which a graph's captions may never use."""
 
 
 class Speller:

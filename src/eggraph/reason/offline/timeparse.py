@@ -39,6 +39,8 @@ _MONTHS = (
     "november",
     "december",
 )
+CALENDAR_WORDS = frozenset((*_WEEKDAYS, *_MONTHS))
+"""The names of days and months the reader knows (a spelling corrector's targets too)."""
 _MONTH_RE = (
     r"(jan(?:uary)?|feb(?:ruary)?|mar(?:ch)?|apr(?:il)?|may|june?|july?|aug(?:ust)?|"
     r"sep(?:t(?:ember)?)?|oct(?:ober)?|nov(?:ember)?|dec(?:ember)?)"
