@@ -25,6 +25,7 @@ BATCHES = sorted(AUDITS.glob("batch_*.json"))
 FLOORS = {
     "batch_a1": 0.79,
     "batch_a10": 0.79,
+    "batch_a11": 0.71,
     "batch_a2": 0.72,
     "batch_a3": 0.76,
     "batch_a4": 0.78,  # 0.75 was luck: 'still sitting on the table' said no for want of a 'sitting' event

@@ -1088,10 +1088,18 @@ class Analyzer:
             a.focus is Focus.ROOM
             and a.target is not None
             and (a.copula or a.stranded is not None)
-            and all(c.alternatives[0][0] <= _STATE_VERBS | POSTURE for c in main.concepts)
+            and all(
+                c.alternatives[0][0] <= _STATE_VERBS | MOTION | PARTICLES for c in main.concepts
+            )
         ):
-            # "which room is the novel in, and what is it lying on?": where it is
+            # "which room is the novel in, and what is it lying on?", "which room did the phone
+            # end up in?": where it is
             a.focus = Focus.LOCATION
+            if main.concepts and all(
+                c.alternatives[0][0] <= MOTION | PARTICLES for c in main.concepts
+            ):
+                main.concepts = []  # where it came to be, as "where did the mug end up?"
+                a.copula = True
         if a.focus is Focus.HISTORY and a.target is None:
             a.focus = Focus.ACTIVITY
         if (
