@@ -33,7 +33,7 @@ _NUMBER_WORDS = {
     "nine": 9,
     "ten": 10,
 }
-_GENERIC = frozenset({"robot", "you", "the robot"})
+_GENERIC = frozenset({"robot", "you"})
 _PREFIXES = ("robot", "bot", "r", "unit", "agent")
 _NUMBERED_ID = re.compile(r"^([a-z]*)[\s_\-#]*0*(\d+)$")
 _SPOKEN = re.compile(

@@ -1230,14 +1230,7 @@ class _Solver:
         graph = self.graph
         limit = self.moment()
         for oid in sorted(self.target_ids()):
-            stays = sorted(
-                (
-                    e
-                    for e in graph.parent_edges(oid)
-                    if e.parent in graph.rooms and e.start <= limit
-                ),
-                key=lambda e: e.start,
-            )
+            stays = self._room_stays(oid, limit)
             inside = [e for e in stays if e.parent in rooms]
             if not inside:
                 continue
@@ -1518,16 +1511,7 @@ class _Solver:
         window, up to the question's moment, in the order it first entered each."""
         lo, hi = self.window() or (None, None)
         limit = self.moment() if hi is None else min(hi, self.moment())
-        stays = sorted(
-            (
-                e
-                for e in self.graph.parent_edges(obj.id)
-                if e.parent in self.graph.rooms
-                and e.start <= limit
-                and (lo is None or e.end is None or e.end >= lo)
-            ),
-            key=lambda e: e.start,
-        )
+        stays = self._room_stays(obj.id, limit, since=lo)
         if not stays:
             raise _UnanswerableError(f"no room of {obj.name} was observed in the time asked about")
         rooms = list(dict.fromkeys(e.parent for e in stays))
@@ -1588,7 +1572,7 @@ class _Solver:
         the old tube end up in?" → the bin), when the question asks for an object in that
         sense; [] otherwise."""
         a = self.a
-        motion = all(c.alternatives[0][0] <= MOTION | PARTICLES for c in a.main.concepts)
+        motion = self._motion_only()
         into = a.stranded in _DESTINATIONS
         if (
             (a.stranded != "from" and not into)
@@ -1612,17 +1596,27 @@ class _Solver:
         r.because = f"{obj.name} was {edge.relation} {holder.name} {when} (spatial edge {edge.id})"
         return [holder.id]
 
+    def _room_stays(self, oid: int, until: int, since: int | None = None) -> list[SpatialEdge]:
+        """Return the object's room edges begun by ``until`` (and not ended before ``since``),
+        by start: the rooms it was in, in order."""
+        return sorted(
+            (
+                e
+                for e in self.graph.parent_edges(oid)
+                if e.parent in self.graph.rooms
+                and e.start <= until
+                and (since is None or e.end is None or e.end >= since)
+            ),
+            key=lambda e: e.start,
+        )
+
     def _before_last_move(self, obj: ObjectNode) -> int:
         """Return an instant just before ``obj`` came to the last room or support it was in (up
         to the question's moment): where it came from — the fridge the milk was in before it
         stood on the counter, the room before it was carried. An object that never moved came
         from where it is."""
         limit = self.moment()
-        rooms = sorted(
-            e.start
-            for e in self.graph.parent_edges(obj.id)
-            if e.parent in self.graph.rooms and e.start <= limit
-        )
+        rooms = [e.start for e in self._room_stays(obj.id, limit)]
         supports = [e.start for e in self._supports(obj.id, limit)]
         moves = [starts[-1] for starts in (rooms, supports) if len(starts) > 1]
         return max(moves) - 1 if moves else limit

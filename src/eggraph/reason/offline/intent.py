@@ -241,6 +241,8 @@ _SUMMING = (
 _PERSON_SUBJECTS = frozenset(
     ["i", "we", "you", "someone", "somebody", "anyone", "anybody", "person", "he", "she", "they"]
 )
+_THIRD_PERSONS = _PERSON_SUBJECTS - {"you"}
+"""People who may be a clause's subject other than the robot spoken to ("you")."""
 _POSITION_WORDS = frozenset(
     ["position", "coordinate", "coordinates", "xyz", "exact", "exactly", "precise", "precisely"]
 )
@@ -539,7 +541,7 @@ class Analyzer:
             drop = drop | {"take"}
         main_drop = drop
         if focus in (Focus.LOCATION, Focus.ROOM) and not any(
-            tokens[i].text in _PERSON_SUBJECTS - {"you"} for i in main_idx
+            tokens[i].text in _THIRD_PERSONS for i in main_idx
         ):
             main_drop = (
                 drop | POSTURE

@@ -264,15 +264,14 @@ def _transfers(clause: Clause, pool: set[int], index: GraphIndex) -> dict[int, f
             for ev in graph.events_of(oid):
                 if ev not in pool:
                     continue
-                for edge in graph.edges_of_event(ev):
-                    if edge.node != oid:
-                        continue
-                    labelled = bool(edge.role) and role_says(edge.role, role_words)
-                    said = index.object_words(oid) & _after_preposition(
-                        graph.events[ev].summary, direction or "", frozenset()
-                    )
-                    if labelled or said:
-                        found[ev] = _TRANSFER_MATCH
+                labelled = any(
+                    edge.node == oid and bool(edge.role) and role_says(edge.role, role_words)
+                    for edge in graph.edges_of_event(ev)
+                )
+                if labelled or index.object_words(oid) & _after_preposition(
+                    graph.events[ev].summary, direction or "", frozenset()
+                ):
+                    found[ev] = _TRANSFER_MATCH
     return found
 
 
