@@ -274,10 +274,13 @@ class GraphIndex:
         ):
             self._build(graph)
             return
+        words = len(self.vocabulary)
         if signature[2] != old[2]:
             self._build_objects()
+            self._speller = None
         self._add_events(new_events)
-        self._speller = None
+        if len(self.vocabulary) != words:
+            self._speller = None  # new words to correct typos towards
         self.signature = signature
 
     @staticmethod
