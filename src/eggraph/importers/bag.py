@@ -40,7 +40,7 @@ import yaml
 from eggraph.clock import NS_PER_S, parse_wall, zone
 from eggraph.errors import EggError, SourceError
 from eggraph.fileio import write_atomic
-from eggraph.importers.common import read_text
+from eggraph.importers.common import parse_yaml, read_text
 from eggraph.perception.geometry import quaternion_product
 from eggraph.progress import counting_bar
 
@@ -102,13 +102,7 @@ class BagReport:
 
 def read_events(path: Path, timezone: str) -> list[BagEvent]:
     """Return the events of an events YAML; a bad one → ``SourceError`` naming the key."""
-    text = read_text(path)
-    try:
-        data = yaml.safe_load(text)
-    except yaml.YAMLError as err:
-        raise SourceError(f"not valid YAML: {err}".replace("\n", " "), file=path) from None
-    except RecursionError:
-        raise SourceError("YAML nested too deeply", file=path) from None
+    data = parse_yaml(read_text(path), path)
     if isinstance(data, dict) and "events" in data:
         data = data["events"]
     if not isinstance(data, list) or not data:

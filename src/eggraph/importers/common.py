@@ -12,6 +12,8 @@ from collections.abc import Iterable, Sequence
 from pathlib import Path
 from typing import Any
 
+import yaml
+
 from eggraph.errors import SourceError
 from eggraph.graph import EventGroundingGraph, RoomNode, Vec3
 
@@ -47,6 +49,16 @@ def parse_json(text: str, path: Path, *, line: int | None = None) -> Any:
         ) from None
     except RecursionError:
         raise SourceError("JSON nested too deeply", file=where) from None
+
+
+def parse_yaml(text: str, path: Path) -> Any:
+    """Return the parsed YAML ``text`` of ``path`` or a ``SourceError`` (deep nesting too)."""
+    try:
+        return yaml.safe_load(text)
+    except yaml.YAMLError as err:
+        raise SourceError(f"not valid YAML: {err}".replace("\n", " "), file=path) from None
+    except RecursionError:
+        raise SourceError("YAML nested too deeply", file=path) from None
 
 
 def read_json(path: Path) -> Any:

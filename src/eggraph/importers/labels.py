@@ -4,9 +4,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import yaml
-
 from eggraph.errors import SourceError
+from eggraph.importers.common import parse_yaml
 
 
 def read_label_map(path: Path) -> dict[int, str]:
@@ -18,12 +17,7 @@ def read_label_map(path: Path) -> dict[int, str]:
 
 def parse_label_map(text: str, path: Path) -> dict[int, str]:
     """Return ``{label: class}`` from YAML or JSON text (``5: chair``); bad entries → ``SourceError``."""
-    try:
-        data = yaml.safe_load(text)
-    except yaml.YAMLError as err:
-        raise SourceError(f"not valid YAML: {err}".replace("\n", " "), file=path) from None
-    except RecursionError:
-        raise SourceError("nested too deeply", file=path) from None
+    data = parse_yaml(text, path)
     if not isinstance(data, dict):
         raise SourceError("expected a mapping of label: class", file=path)
     found: dict[int, str] = {}
