@@ -46,7 +46,7 @@ from eggraph.graph import (
     SpatialEdge,
     Vec3,
 )
-from eggraph.ingest.layout import CAMERA_FILE, FrameOdometry, discover, parse_odometry
+from eggraph.ingest.layout import CAMERA_FILE, FrameOdometry, Layout, discover, parse_odometry
 from eggraph.ingest.observe import EventObservation, Sighting, observe_event
 from eggraph.ingest.records import RECORDS_FILE, read_records
 from eggraph.ingest.report import BuildReport, SightingRecord, Skipped
@@ -75,6 +75,19 @@ PLACEMENT = "placement"
 
 INGESTED = "ingested"
 """``graph.attributes`` key of the build bookkeeping: ``{"events": {digest: key}}``."""
+
+
+def dataset_sources(root: Path) -> tuple[Layout, Path]:
+    """Return a dataset's layout and its records file's path; a ``DatasetError`` when it has
+    neither event folders nor records."""
+    layout = discover(root)
+    records = root / RECORDS_FILE
+    if not layout.batches and not records.is_file():
+        raise DatasetError(
+            f"no batch_<n>/ folders with event YAMLs and no {RECORDS_FILE} in the dataset",
+            file=root,
+        )
+    return layout, records
 
 
 def build_graph(
@@ -111,13 +124,7 @@ def build_graph(
     """
     began = time.perf_counter()
     root = Path(dataset)
-    layout = discover(root)
-    records = root / RECORDS_FILE
-    if not layout.batches and not records.is_file():
-        raise DatasetError(
-            f"no batch_<n>/ folders with event YAMLs and no {RECORDS_FILE} in the dataset",
-            file=root,
-        )
+    layout, records = dataset_sources(root)
     intrinsics = _camera(camera, root) if layout.batches else None
     scene_zone = layout.timezone()
     if graph is None:

@@ -14,7 +14,6 @@ from collections.abc import Callable, Mapping, Sequence
 from itertools import islice
 from pathlib import Path
 
-from eggraph.errors import DatasetError
 from eggraph.graph import ROBOT, EventGroundingGraph, EventNode
 from eggraph.ingest.builder import (
     _Assembler,
@@ -22,10 +21,11 @@ from eggraph.ingest.builder import (
     _observe_all,
     _pending,
     _relative,
+    dataset_sources,
 )
-from eggraph.ingest.layout import Layout, discover
+from eggraph.ingest.layout import Layout
 from eggraph.ingest.observe import EventObservation
-from eggraph.ingest.records import RECORDS_FILE, read_records
+from eggraph.ingest.records import read_records
 from eggraph.ingest.report import BuildReport, Skipped
 from eggraph.perception.captioning import Captioners, get_captioners
 from eggraph.perception.reid import ReIdentifier, get_reid
@@ -115,13 +115,7 @@ def dataset_observations(
     EGG-layout events are measured only when new; records are parsed and filtered. Skipped
     events and the count already known go into ``report``.
     """
-    layout = discover(dataset)
-    records = dataset / RECORDS_FILE
-    if not layout.batches and not records.is_file():
-        raise DatasetError(
-            f"no batch_<n>/ folders with event YAMLs and no {RECORDS_FILE} in the dataset",
-            file=dataset,
-        )
+    layout, records = dataset_sources(dataset)
     if layout.batches:
         intrinsics = _camera(camera, dataset)
         paths = _pending(layout.batches, {}, report)
